@@ -15,17 +15,22 @@
 //!   closed-form critical loads of an axially loaded straight beam;
 //! - [`slab`]: the exact plane-strain bifurcation of the incompressible neo-Hookean slab.
 
+pub mod analytic;
 pub mod error;
 pub mod law;
 pub mod laws;
 pub mod roots;
 pub mod section;
+pub mod slab;
+pub mod stiffness;
 pub mod strain;
 
+pub use analytic::{Critical, NoCritical, Support};
 pub use error::{InvalidParameter, LawLimit, RootError};
 pub use law::{Constraint, SectionLaw};
 pub use laws::{EulerBernoulli, LawKind, LinearElastica, Timoshenko, TimoshenkoExactThickness};
 pub use section::Section;
+pub use stiffness::{appendix2, Appendix2};
 pub use strain::{Forces, Strain};
 
 #[cfg(test)]
