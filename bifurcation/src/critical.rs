@@ -1,0 +1,1 @@
+//! Critical loads along the fundamental path (in progress).

@@ -1,0 +1,1 @@
+//! Linearised buckling `(K0 + p KG) x = 0` (in progress).
