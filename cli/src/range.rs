@@ -1,0 +1,110 @@
+//! Slenderness lists and ranges: `5,10,20`, `START:STOP:COUNT` (evenly spaced, endpoints
+//! included) and `START:STOP:COUNT:log` (log-spaced).
+
+use crate::args::check_slenderness;
+
+/// A parsed list of slenderness values, in the order given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slenderness(pub Vec<f64>);
+
+fn number(what: &str, s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse::<f64>()
+        .map_err(|_| format!("{what} `{s}` is not a number"))
+}
+
+/// Parses a list or range of slenderness values (every value finite and > 0; COUNT an integer
+/// >= 1; `log` needs START > 0 and STOP > 0).
+pub fn parse_slenderness_spec(s: &str) -> Result<Slenderness, String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    match parts.len() {
+        1 => {
+            let v = s
+                .split(',')
+                .filter(|p| !p.trim().is_empty())
+                .map(|p| number("slenderness", p).and_then(check_slenderness))
+                .collect::<Result<Vec<_>, _>>()?;
+            if v.is_empty() {
+                return Err("expected a list `5,10,20` or a range START:STOP:COUNT[:log]".into());
+            }
+            Ok(Slenderness(v))
+        }
+        3 | 4 => {
+            let log = match parts.get(3).map(|p| p.trim()) {
+                None => false,
+                Some("log") => true,
+                Some(other) => {
+                    return Err(format!(
+                        "range suffix `{other}`: expected `log` (START:STOP:COUNT:log)"
+                    ))
+                }
+            };
+            let start = number("START", parts[0])?;
+            let stop = number("STOP", parts[1])?;
+            let count: usize = parts[2]
+                .trim()
+                .parse()
+                .ok()
+                .filter(|&c| c >= 1)
+                .ok_or_else(|| format!("COUNT `{}` must be an integer >= 1", parts[2].trim()))?;
+            if log && !(start > 0.0 && stop > 0.0) {
+                return Err(format!(
+                    "a log range needs START > 0 and STOP > 0 (got {start}:{stop})"
+                ));
+            }
+            check_slenderness(start).map_err(|e| format!("START: {e}"))?;
+            check_slenderness(stop).map_err(|e| format!("STOP: {e}"))?;
+            let v = (0..count)
+                .map(|i| {
+                    if count == 1 {
+                        return start;
+                    }
+                    let f = i as f64 / (count - 1) as f64;
+                    if i == count - 1 {
+                        stop
+                    } else if log {
+                        (start.ln() + f * (stop.ln() - start.ln())).exp()
+                    } else {
+                        start + f * (stop - start)
+                    }
+                })
+                .collect();
+            Ok(Slenderness(v))
+        }
+        _ => Err("expected a list `5,10,20` or a range START:STOP:COUNT[:log]".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_and_ranges() {
+        assert_eq!(
+            parse_slenderness_spec("5,10,20").unwrap().0,
+            vec![5.0, 10.0, 20.0]
+        );
+        assert_eq!(
+            parse_slenderness_spec("2:10:5").unwrap().0,
+            vec![2.0, 4.0, 6.0, 8.0, 10.0]
+        );
+        let l = parse_slenderness_spec("1:100:3:log").unwrap().0;
+        assert_eq!(l[0], 1.0);
+        assert!((l[1] - 10.0).abs() < 1e-12);
+        assert_eq!(l[2], 100.0);
+        assert_eq!(parse_slenderness_spec("3:9:1").unwrap().0, vec![3.0]);
+        for bad in [
+            "",
+            "1:2",
+            "1:2:0",
+            "1:2:x",
+            "0:10:5:log",
+            "1:2:3:lin",
+            "-1,2",
+            "0:5:3",
+        ] {
+            assert!(parse_slenderness_spec(bad).is_err(), "{bad}");
+        }
+    }
+}
