@@ -1,1 +1,508 @@
-//! Critical loads along the fundamental path (in progress).
+//! Critical loads along the fundamental (pre-buckling) path.
+//!
+//! The fundamental path `u(p)` is followed by Newton's method in the load parameter (secant
+//! predictor, adaptive steps); at every converged state the inertia of the tangent (negative
+//! pivots of its `LDL^T`) is the stability index. Where the index rises between two states, the
+//! tangent became singular in between: the bracket is narrowed by bisection on the index until
+//! it holds one simple crossing, and the critical load is then located by Brent's method
+//! (argmin, via `softbeam_model::roots::brent`) on the test function
+//! `tau(p) = lambda_0(K(u(p), p))`, the signed eigenvalue of the tangent nearest zero
+//! (shift-invert subspace iteration), to a relative tolerance of `rtol` (default `1e-10`).
+//!
+//! Each critical point is classified with its null vector `phi` and the load vector
+//! `f = -dR/dp`: a **bifurcation** when `|phi . f| / (|phi| |f|)` is at round-off level (the
+//! mode breaks the symmetry of the loading), a **limit point** otherwise. A limit point of the
+//! fundamental path itself (a fold in `p`) stops load-controlled scanning; it is reported with
+//! `localised = false` and its bracket.
+//!
+//! Cost per test-function evaluation: one Newton solve (a few banded factorisations, `O(N)`)
+//! and one subspace iteration (`O(N)` per sweep).
+
+use serde::{Deserialize, Serialize};
+use softbeam_incremental::newton::{norm2, norm_inf};
+use softbeam_incremental::{
+    solve, Discretisation, Linearisation, LinearisationError, NewtonOptions, SolveError, Stats,
+};
+use std::cell::RefCell;
+use thiserror::Error;
+
+use crate::linear_buckling::{linear_buckling, LinearBucklingError};
+
+/// Options of the critical-load search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CriticalOptions {
+    /// Largest load parameter scanned (default: 100 x the linearised estimate).
+    pub max_load: Option<f64>,
+    /// First load step (default: the linearised estimate / 8).
+    pub initial_step: Option<f64>,
+    /// Most load steps on the fundamental path.
+    pub max_steps: usize,
+    /// Relative tolerance on the located critical load.
+    pub rtol: f64,
+    /// Newton options for the fundamental path.
+    pub newton: NewtonOptions,
+}
+
+impl Default for CriticalOptions {
+    fn default() -> Self {
+        Self {
+            max_load: None,
+            initial_step: None,
+            max_steps: 400,
+            rtol: 1e-10,
+            newton: NewtonOptions {
+                rtol: 1e-12,
+                ..NewtonOptions::default()
+            },
+        }
+    }
+}
+
+/// Kind of a critical point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CriticalKind {
+    /// The null vector is orthogonal to the load: a symmetry-breaking bifurcation.
+    Bifurcation,
+    /// The null vector has a load component: a limit point (fold) of the path.
+    LimitPoint,
+}
+
+/// A critical point of the fundamental path.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CriticalPoint {
+    /// Stability index just past this point (1 for the first critical load, ...).
+    pub order: usize,
+    /// Critical load parameter.
+    pub p: f64,
+    /// Classification.
+    pub kind: CriticalKind,
+    /// Bracket `(p_a, p_b)` that was narrowed.
+    pub bracket: (f64, f64),
+    /// Whether the location converged to `rtol`.
+    pub localised: bool,
+    /// `|phi . f| / (|phi| |f|)`: ~0 for a bifurcation.
+    pub load_alignment: f64,
+    /// Midline stretch `a` at the Gauss point nearest `X = L/2`.
+    pub stretch_mid: f64,
+    /// Smallest midline stretch along the beam.
+    pub stretch_min: f64,
+    /// The state `u` at the critical load.
+    pub state: Vec<f64>,
+    /// The incremental mode (null vector of the tangent), unit 2-norm.
+    pub mode: Vec<f64>,
+}
+
+/// The result of a critical-load search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CriticalReport {
+    /// Critical points in increasing load.
+    pub points: Vec<CriticalPoint>,
+    /// The linearised (`K0 + p KG`) estimate of the first critical load, if it exists.
+    pub linear_estimate: Option<f64>,
+    /// Work counters.
+    pub stats: Stats,
+}
+
+/// Why a critical-load search stopped short. Every variant keeps the points found so far.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CriticalError {
+    /// The scan reached its load bound or step limit.
+    #[error("found {} of {wanted} critical points up to p = {searched_to:.6e}", found.len())]
+    NotFound {
+        /// How many were asked for.
+        wanted: usize,
+        /// The largest load scanned.
+        searched_to: f64,
+        /// Points found.
+        found: Vec<CriticalPoint>,
+    },
+    /// The fundamental path has a fold (limit point) at which load control stops.
+    #[error("the fundamental path has a limit point near p = {p:.6e} (bracket {bracket:?}); load-controlled scanning stops there")]
+    LimitPoint {
+        /// Best estimate.
+        p: f64,
+        /// Bracket.
+        bracket: (f64, f64),
+        /// Points found before it.
+        found: Vec<CriticalPoint>,
+    },
+    /// Newton failed on the fundamental path for another reason.
+    #[error("fundamental path at p = {p:.6e}: {source}")]
+    Solve {
+        /// Load.
+        p: f64,
+        /// Cause.
+        source: SolveError,
+        /// Points found before.
+        found: Vec<CriticalPoint>,
+    },
+    /// The tangent could not be factored or left the law's domain.
+    #[error("linearisation at p = {p:.6e}: {source}")]
+    Linearisation {
+        /// Load.
+        p: f64,
+        /// Cause.
+        source: LinearisationError,
+    },
+    /// No scale for the load steps could be found.
+    #[error("no load scale: {0}; give CriticalOptions::initial_step")]
+    NoScale(LinearBucklingError),
+}
+
+struct PathState {
+    p: f64,
+    u: Vec<f64>,
+    index: usize,
+}
+
+struct Ctx<'a> {
+    d: &'a Discretisation,
+    opts: CriticalOptions,
+    stats: RefCell<Stats>,
+}
+
+impl Ctx<'_> {
+    fn equilibrium(&self, guess: &[f64], p: f64) -> Result<Vec<f64>, SolveError> {
+        let mut st = self.stats.borrow_mut();
+        solve(self.d, guess, p, &self.opts.newton, &mut st).map(|e| e.u)
+    }
+
+    fn index(&self, u: &[f64], p: f64) -> Result<usize, CriticalError> {
+        let lin = Linearisation::at(self.d, u, p)
+            .map_err(|source| CriticalError::Linearisation { p, source })?;
+        self.stats.borrow_mut().factorisations += 1;
+        Ok(lin.stability_index().unwrap_or(usize::MAX))
+    }
+
+    fn state(&self, a: &PathState, b: &PathState, p: f64) -> Result<PathState, SolveError> {
+        // Linear interpolation between the bracketing states as the predictor.
+        let t = (p - a.p) / (b.p - a.p);
+        let guess: Vec<f64> = a.u.iter().zip(&b.u).map(|(x, y)| x + t * (y - x)).collect();
+        let u = self.equilibrium(&guess, p)?;
+        Ok(PathState { p, u, index: 0 })
+    }
+}
+
+/// The first `count` critical points of a scene's fundamental path.
+pub fn critical_points(
+    d: &Discretisation,
+    count: usize,
+    opts: &CriticalOptions,
+) -> Result<CriticalReport, CriticalError> {
+    let ctx = Ctx {
+        d,
+        opts: *opts,
+        stats: RefCell::new(Stats::default()),
+    };
+    let linear = linear_buckling(d, 1).ok().map(|m| m[0].p);
+    let step0 = match (opts.initial_step, linear) {
+        (Some(s), _) => s,
+        (None, Some(l)) => l / 8.0,
+        (None, None) => {
+            return Err(CriticalError::NoScale(
+                linear_buckling(d, 1)
+                    .err()
+                    .unwrap_or(LinearBucklingError::NoBuckling),
+            ))
+        }
+    };
+    let max_load = opts
+        .max_load
+        .unwrap_or_else(|| 100.0 * linear.unwrap_or(step0 * 8.0));
+    let mut found: Vec<CriticalPoint> = Vec::new();
+    let n = d.ndof();
+    let u0 = ctx
+        .equilibrium(&vec![0.0; n], 0.0)
+        .map_err(|source| CriticalError::Solve {
+            p: 0.0,
+            source,
+            found: Vec::new(),
+        })?;
+    let idx0 = ctx.index(&u0, 0.0)?;
+    let mut cur = PathState {
+        p: 0.0,
+        u: u0,
+        index: idx0,
+    };
+    let mut prev: Option<PathState> = None;
+    let mut dp = step0;
+    let max_step = max_load / 4.0;
+    for _ in 0..opts.max_steps {
+        if found.len() >= count {
+            break;
+        }
+        let p1 = (cur.p + dp).min(max_load);
+        if p1 <= cur.p {
+            break;
+        }
+        let guess: Vec<f64> = match &prev {
+            Some(pv) => {
+                let t = (p1 - cur.p) / (cur.p - pv.p);
+                cur.u
+                    .iter()
+                    .zip(&pv.u)
+                    .map(|(c, q)| c + t * (c - q))
+                    .collect()
+            }
+            None => cur.u.clone(),
+        };
+        let it0 = ctx.stats.borrow().iterations;
+        let u1 = match ctx.equilibrium(&guess, p1) {
+            Ok(u) => u,
+            Err(e) => {
+                dp *= 0.5;
+                if dp <= 1e-9 * cur.p.abs().max(step0) {
+                    let bracket = (cur.p, cur.p + 2.0 * dp);
+                    return match e {
+                        SolveError::Diverged { .. } | SolveError::Singular { .. } => {
+                            Err(CriticalError::LimitPoint {
+                                p: cur.p,
+                                bracket,
+                                found,
+                            })
+                        }
+                        other => Err(CriticalError::Solve {
+                            p: p1,
+                            source: other,
+                            found,
+                        }),
+                    };
+                }
+                continue;
+            }
+        };
+        let iters = ctx.stats.borrow().iterations - it0;
+        let idx1 = ctx.index(&u1, p1)?;
+        let next = PathState {
+            p: p1,
+            u: u1,
+            index: idx1,
+        };
+        if idx1 > cur.index {
+            locate(&ctx, &cur, &next, &mut found, count)?;
+        }
+        prev = Some(std::mem::replace(&mut cur, next));
+        if iters <= 4 {
+            dp = (dp * 1.5).min(max_step);
+        } else if iters > 8 {
+            dp *= 0.5;
+        }
+        if p1 >= max_load {
+            break;
+        }
+    }
+    if found.len() < count {
+        return Err(CriticalError::NotFound {
+            wanted: count,
+            searched_to: cur.p,
+            found,
+        });
+    }
+    found.truncate(count);
+    Ok(CriticalReport {
+        points: found,
+        linear_estimate: linear,
+        stats: ctx.stats.into_inner(),
+    })
+}
+
+/// Locates every index crossing between `a` and `b` (`b.index > a.index`).
+fn locate(
+    ctx: &Ctx<'_>,
+    a: &PathState,
+    b: &PathState,
+    found: &mut Vec<CriticalPoint>,
+    count: usize,
+) -> Result<(), CriticalError> {
+    let rtol = ctx.opts.rtol;
+    let mut lo = PathState {
+        p: a.p,
+        u: a.u.clone(),
+        index: a.index,
+    };
+    let mut hi = PathState {
+        p: b.p,
+        u: b.u.clone(),
+        index: b.index,
+    };
+    while lo.index < b.index && found.len() < count {
+        // Narrow [lo, hi] by bisection on the index until it holds exactly one crossing and is
+        // short enough for the test function to be monotone, or until it collapses (a
+        // multiple eigenvalue crossing at one load).
+        let mut hi_k = PathState {
+            p: hi.p,
+            u: hi.u.clone(),
+            index: hi.index,
+        };
+        for _ in 0..200 {
+            let width = hi_k.p - lo.p;
+            let single = hi_k.index == lo.index + 1;
+            if (single && width <= 1e-3 * hi_k.p.abs()) || width <= rtol * hi_k.p.abs() {
+                break;
+            }
+            let pm = 0.5 * (lo.p + hi_k.p);
+            let mut m = ctx
+                .state(&lo, &hi_k, pm)
+                .map_err(|source| CriticalError::Solve {
+                    p: pm,
+                    source,
+                    found: found.clone(),
+                })?;
+            m.index = ctx.index(&m.u, pm)?;
+            if m.index > lo.index {
+                hi_k = m;
+            } else {
+                lo = m;
+            }
+        }
+        let multiplicity = hi_k.index - lo.index;
+        // Brent on tau(p) = signed eigenvalue nearest zero.
+        let failure: RefCell<Option<CriticalError>> = RefCell::new(None);
+        let tau = |p: f64| -> f64 {
+            match ctx.state(&lo, &hi_k, p) {
+                Ok(s) => match Linearisation::at(ctx.d, &s.u, p) {
+                    Ok(lin) => match lin.eigenpairs_near_zero(1, 1e-13, None) {
+                        Ok(e) if !e.is_empty() => e[0].value,
+                        _ => f64::NAN,
+                    },
+                    Err(source) => {
+                        *failure.borrow_mut() = Some(CriticalError::Linearisation { p, source });
+                        f64::NAN
+                    }
+                },
+                Err(source) => {
+                    *failure.borrow_mut() = Some(CriticalError::Solve {
+                        p,
+                        source,
+                        found: Vec::new(),
+                    });
+                    f64::NAN
+                }
+            }
+        };
+        let (p_c, localised) = if multiplicity == 1 {
+            match softbeam_model::roots::brent(
+                "critical load",
+                &tau,
+                lo.p,
+                hi_k.p,
+                0.1 * rtol * hi_k.p.abs(),
+            ) {
+                Ok(p) => (p, true),
+                Err(_) => {
+                    // tau did not bracket (e.g. another eigenvalue nearer zero): fall back to
+                    // bisection on the index down to rtol.
+                    let p = bisect_index(ctx, &mut lo, &mut hi_k, rtol, found)?;
+                    (p, (hi_k.p - lo.p) <= 2.0 * rtol * hi_k.p.abs())
+                }
+            }
+        } else {
+            (0.5 * (lo.p + hi_k.p), true)
+        };
+        if let Some(e) = failure.into_inner() {
+            if let CriticalError::Linearisation { .. } = e {
+                return Err(e);
+            }
+        }
+        let s = ctx
+            .state(&lo, &hi_k, p_c)
+            .map_err(|source| CriticalError::Solve {
+                p: p_c,
+                source,
+                found: found.clone(),
+            })?;
+        let lin = Linearisation::at(ctx.d, &s.u, p_c)
+            .map_err(|source| CriticalError::Linearisation { p: p_c, source })?;
+        let modes = lin
+            .eigenpairs_near_zero(multiplicity, 1e-12, None)
+            .map_err(|e| CriticalError::Linearisation {
+                p: p_c,
+                source: LinearisationError::Singular(e),
+            })?;
+        let f = ctx.d.load_derivative(&s.u);
+        let fnorm = norm2(&f).max(1e-300);
+        let strains = ctx.d.strains(&s.u);
+        let stretch_min = strains
+            .iter()
+            .map(|(_, e)| e.a())
+            .fold(f64::INFINITY, f64::min);
+        let stretch_mid = strains
+            .iter()
+            .min_by(|x, y| {
+                (x.0 - 0.5)
+                    .abs()
+                    .partial_cmp(&(y.0 - 0.5).abs())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+            .map(|(_, e)| e.a())
+            .unwrap_or(f64::NAN);
+        for (k, m) in modes.iter().enumerate() {
+            let align = m
+                .vector
+                .iter()
+                .zip(&f)
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                .abs()
+                / (norm2(&m.vector).max(1e-300) * fnorm);
+            found.push(CriticalPoint {
+                order: lo.index + k + 1,
+                p: p_c,
+                kind: if align < 1e-6 {
+                    CriticalKind::Bifurcation
+                } else {
+                    CriticalKind::LimitPoint
+                },
+                bracket: (lo.p, hi_k.p),
+                localised,
+                load_alignment: align,
+                stretch_mid,
+                stretch_min,
+                state: s.u.clone(),
+                mode: m.vector.clone(),
+            });
+        }
+        // Continue with the rest of the original bracket.
+        lo = hi_k;
+        if lo.index >= b.index {
+            break;
+        }
+        hi = PathState {
+            p: b.p,
+            u: b.u.clone(),
+            index: b.index,
+        };
+        let _ = norm_inf(&hi.u);
+    }
+    Ok(())
+}
+
+fn bisect_index(
+    ctx: &Ctx<'_>,
+    lo: &mut PathState,
+    hi: &mut PathState,
+    rtol: f64,
+    found: &[CriticalPoint],
+) -> Result<f64, CriticalError> {
+    for _ in 0..200 {
+        if hi.p - lo.p <= rtol * hi.p.abs() {
+            break;
+        }
+        let pm = 0.5 * (lo.p + hi.p);
+        let mut m = ctx
+            .state(lo, hi, pm)
+            .map_err(|source| CriticalError::Solve {
+                p: pm,
+                source,
+                found: found.to_vec(),
+            })?;
+        m.index = ctx.index(&m.u, pm)?;
+        if m.index > lo.index {
+            *hi = m;
+        } else {
+            *lo = m;
+        }
+    }
+    Ok(0.5 * (lo.p + hi.p))
+}

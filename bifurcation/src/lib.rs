@@ -7,3 +7,6 @@
 
 pub mod critical;
 pub mod linear_buckling;
+
+#[cfg(test)]
+mod critical_tests;

@@ -1,1 +1,204 @@
-//! Linearised buckling `(K0 + p KG) x = 0` (in progress).
+//! The classical linearised buckling eigenproblem `(K0 + p KG) x = 0`.
+//!
+//! This is the shortcut of commercial codes: `K0 = K(0, 0)` is the tangent of the unloaded
+//! beam and `KG = dK/dp` is the geometric stiffness of the *linear* pre-buckling state
+//! `u1 = K0^-1 f_ref` (the derivative of the tangent along `(u, p) = t (u1, 1)` at `t = 0`,
+//! here by a central difference of step `h = 1e-6`, error `O(h^2) ~ 1e-12` relative). It ignores
+//! the pre-buckling change of geometry and of the section stiffnesses, which the finite-strain
+//! critical loads of [`crate::critical`] include.
+//!
+//! Solved by subspace iteration on `K0^-1 (-KG)` for its largest positive eigenvalues
+//! `mu = 1/p` with Rayleigh-Ritz in the `K0` inner product (`K0` is positive definite for any
+//! scene without a mechanism). Cost per sweep: `m` banded solves and products, `m = count + 4`.
+
+use nalgebra::DMatrix;
+use softbeam_incremental::band::BandMatrix;
+use softbeam_incremental::linsolve::{Factor, SingularTangent};
+use softbeam_incremental::newton::norm_inf;
+use softbeam_incremental::{Discretisation, EvalError, Need};
+use thiserror::Error;
+
+/// Failure of the linearised buckling analysis.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LinearBucklingError {
+    /// Evaluation outside the law's domain (should not happen at the reference state).
+    #[error("{0}")]
+    LawLimit(#[from] EvalError),
+    /// `K0` is singular.
+    #[error("{0}")]
+    Singular(#[from] SingularTangent),
+    /// The unloaded tangent is not positive definite.
+    #[error("the unloaded tangent K0 has {0} negative eigenvalues")]
+    Indefinite(usize),
+    /// The loads cause no compression: no positive buckling load.
+    #[error("the load pattern has no positive linearised buckling load")]
+    NoBuckling,
+}
+
+/// A linearised buckling load and its mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearBucklingMode {
+    /// Load parameter `p` (units of the scene's loads).
+    pub p: f64,
+    /// Mode, unit 2-norm.
+    pub mode: Vec<f64>,
+}
+
+fn tangent(d: &Discretisation, u: &[f64], p: f64) -> Result<BandMatrix, EvalError> {
+    Ok(d.evaluate(
+        u,
+        p,
+        Need {
+            residual: false,
+            tangent: true,
+        },
+    )?
+    .tangent
+    .expect("tangent requested"))
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The `count` smallest positive linearised buckling loads of a scene.
+pub fn linear_buckling(
+    d: &Discretisation,
+    count: usize,
+) -> Result<Vec<LinearBucklingMode>, LinearBucklingError> {
+    let n = d.ndof();
+    let zero = vec![0.0; n];
+    let k0 = tangent(d, &zero, 0.0)?;
+    let f0 = Factor::new(&k0)?;
+    match f0.negative_eigenvalues() {
+        Some(0) => {}
+        Some(neg) => return Err(LinearBucklingError::Indefinite(neg)),
+        None => return Err(LinearBucklingError::Indefinite(0)),
+    }
+    // Linear pre-buckling state per unit p (the fixed load part is ignored: classical analysis
+    // scales the whole pattern).
+    let f_ref: Vec<f64> = d.load_derivative(&zero).iter().map(|v| -v).collect();
+    let u1 = f0.solve(&f_ref)?;
+    let h = 1e-6 / norm_inf(&u1).max(1.0);
+    let up: Vec<f64> = u1.iter().map(|v| h * v).collect();
+    let um: Vec<f64> = u1.iter().map(|v| -h * v).collect();
+    let kp = tangent(d, &up, h)?;
+    let km = tangent(d, &um, -h)?;
+    // -KG x = -(kp - km) x / (2h)
+    let neg_kg = |x: &[f64]| -> Vec<f64> {
+        let a = kp.mul_vec(x);
+        let b = km.mul_vec(x);
+        a.iter()
+            .zip(&b)
+            .map(|(a, b)| -(a - b) / (2.0 * h))
+            .collect()
+    };
+    // Subspace iteration converges to the largest |mu + c|. The wanted buckling loads are the
+    // largest positive mu, but -KG is indefinite (the finite-strain laws stiffen in
+    // compression), so large negative mu can dominate: a first pass with c = 0 finds the most
+    // negative Ritz value mu_min and, if it competes, a second pass shifts by c = 1.5 |mu_min|.
+    let run = |shift: f64| -> Result<(Vec<f64>, Vec<Vec<f64>>), LinearBucklingError> {
+        let m = (count + 4).min(n);
+        let mut x: Vec<Vec<f64>> = (0..m)
+            .map(|j| {
+                (0..n)
+                    .map(|i| ((i as f64 + 1.0) * (j as f64 + 1.0) * 0.618_034).sin())
+                    .collect()
+            })
+            .collect();
+        let mut mus = vec![0.0; m];
+        let k0_inner = |a: &[f64], b: &[f64]| dot(a, &k0.mul_vec(b));
+        for sweep in 0..500 {
+            let mut y: Vec<Vec<f64>> = x
+                .iter()
+                .map(|v| {
+                    f0.solve(&neg_kg(v)).map(|mut y| {
+                        // Shifted operator K0^-1 (-KG) + c I: same eigenvectors, eigenvalues mu + c.
+                        y.iter_mut().zip(v).for_each(|(yi, vi)| *yi += shift * vi);
+                        y
+                    })
+                })
+                .collect::<Result<_, _>>()?;
+            // K0-orthonormalise (twice); a vector that vanishes (a direction -KG does not see) is
+            // replaced by a fresh one, so the Ritz basis keeps full rank.
+            for j in 0..m {
+                for _ in 0..2 {
+                    for k in 0..j {
+                        let c = k0_inner(&y[j], &y[k]);
+                        let (a, b) = y.split_at_mut(j);
+                        for (bi, ai) in b[0].iter_mut().zip(&a[k]) {
+                            *bi -= c * ai;
+                        }
+                    }
+                }
+                let nrm = k0_inner(&y[j], &y[j]).max(0.0).sqrt();
+                let scale = norm_inf(&y[j]);
+                if nrm.is_nan() || nrm <= 1e-10 * scale.max(1e-300) || !nrm.is_finite() {
+                    y[j] = (0..n)
+                        .map(|i| ((i as f64 + 3.0) * (j + sweep + 2) as f64 * 0.414_213).sin())
+                        .collect();
+                    let nrm = k0_inner(&y[j], &y[j]).sqrt();
+                    y[j].iter_mut().for_each(|v| *v /= nrm);
+                } else {
+                    y[j].iter_mut().for_each(|v| *v /= nrm);
+                }
+            }
+            let ay: Vec<Vec<f64>> = y.iter().map(|v| neg_kg(v)).collect();
+            let a = DMatrix::from_fn(m, m, |i, j| 0.5 * (dot(&y[i], &ay[j]) + dot(&y[j], &ay[i])));
+            let eig = a.symmetric_eigen();
+            let mut order: Vec<usize> = (0..m).collect();
+            order.sort_by(|&i, &j| {
+                eig.eigenvalues[j]
+                    .partial_cmp(&eig.eigenvalues[i])
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            });
+            let new_mus: Vec<f64> = order.iter().map(|&k| eig.eigenvalues[k]).collect();
+            x = order
+                .iter()
+                .map(|&k| {
+                    let mut v = vec![0.0; n];
+                    for (r, yr) in y.iter().enumerate() {
+                        let w = eig.eigenvectors[(r, k)];
+                        for (vi, yi) in v.iter_mut().zip(yr) {
+                            *vi += w * yi;
+                        }
+                    }
+                    v
+                })
+                .collect();
+            let done = (0..count.min(m))
+                .all(|i| (new_mus[i] - mus[i]).abs() <= 1e-13 * new_mus[i].abs().max(1e-300));
+            mus = new_mus;
+            if done && sweep > 2 {
+                break;
+            }
+        }
+        Ok((mus, x))
+    };
+    let m = (count + 4).min(n);
+    let (mut mus, mut x) = run(0.0)?;
+    let mu_min = mus.iter().cloned().fold(f64::INFINITY, f64::min);
+    let mu_pos = mus.iter().cloned().fold(0.0f64, f64::max);
+    if mu_min < 0.0 && (mus.iter().filter(|&&v| v > 0.0).count() < count || -mu_min > 0.5 * mu_pos)
+    {
+        (mus, x) = run(1.5 * (-mu_min))?;
+    }
+    let _ = m;
+    let out: Vec<LinearBucklingMode> = mus
+        .iter()
+        .zip(&x)
+        .take(count)
+        .filter(|(mu, _)| **mu > 0.0)
+        .map(|(mu, v)| {
+            let nrm = dot(v, v).sqrt();
+            LinearBucklingMode {
+                p: 1.0 / mu,
+                mode: v.iter().map(|a| a / nrm).collect(),
+            }
+        })
+        .collect();
+    if out.is_empty() {
+        return Err(LinearBucklingError::NoBuckling);
+    }
+    Ok(out)
+}

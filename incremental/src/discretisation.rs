@@ -154,6 +154,18 @@ impl Discretisation {
     /// Validates the scene, builds the mesh and dof map, assembles the load vectors and checks
     /// that the supports prevent rigid-body motion.
     pub fn new(scene: &Scene) -> Result<Self, SceneError> {
+        let d = Self::build(scene)?;
+        // Whether the supports leave a rigid-body mode free does not depend on the mesh or the
+        // slenderness: check on a 2-element probe at L/H = 1 so that stiffness ratios are O(1).
+        let mut probe_scene = d.scene.clone();
+        probe_scene.slenderness = 1.0;
+        probe_scene.resolution.elements = 2;
+        probe_scene.loads.clear();
+        Self::build(&probe_scene)?.check_supports()?;
+        Ok(d)
+    }
+
+    fn build(scene: &Scene) -> Result<Self, SceneError> {
         let scene = scene.validated()?;
         let law = scene.law.law();
         let family = match (law.shear(), law.extension()) {
@@ -241,7 +253,6 @@ impl Discretisation {
         };
         d.fixed = d.load_set(true);
         d.scaled = d.load_set(false);
-        d.check_supports()?;
         Ok(d)
     }
 
@@ -281,36 +292,29 @@ impl Discretisation {
     }
 
     fn check_supports(&self) -> Result<(), SceneError> {
-        // The tangent at the reference state with the linear elastica must be positive definite:
-        // otherwise a rigid-body motion (or a support mechanism) is free.
-        let lin = softbeam_model::LawKind::Linear.law();
-        let mut k = BandMatrix::zeros(self.ndof, self.kd);
-        let u = vec![0.0; self.ndof];
+        // The tangent at the reference state with the linear elastica must be positive
+        // definite: otherwise a rigid-body motion (or a support mechanism) is free. A free
+        // mode shows as a pivot at round-off level of the diagonal.
+        let probe = self;
         let lin_law: &dyn SectionLaw = if self.family == Family::EulerBernoulli {
             softbeam_model::LawKind::LinearUnshearable.law()
         } else {
-            lin
+            softbeam_model::LawKind::Linear.law()
         };
-        let ok = self
-            .assemble(
-                lin_law,
-                &u,
-                0.0,
-                Need {
-                    residual: false,
-                    tangent: true,
-                },
-                Some(&mut k),
-            )
-            .is_ok()
+        let mut k = BandMatrix::zeros(self.ndof, self.kd);
+        let u = vec![0.0; self.ndof];
+        let need = Need {
+            residual: false,
+            tangent: true,
+        };
+        let ok = self.ndof > 0
+            && probe.assemble(lin_law, &u, 0.0, need, Some(&mut k)).is_ok()
             && k.ldlt()
                 .map(|f| {
-                    // A rigid-body mode shows as a pivot at round-off level of its diagonal.
                     let dmax = k.diagonal().iter().fold(0.0f64, |m, v| m.max(v.abs()));
                     f.pivots().iter().all(|&d| d > 1e-9 * dmax)
                 })
-                .unwrap_or(false)
-            && self.ndof > 0;
+                .unwrap_or(false);
         if ok {
             Ok(())
         } else {

@@ -295,14 +295,7 @@ impl Scene {
     }
 }
 
-/// The three classical column support pairs (spec Sec. 6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ColumnSupports {
-    /// Hinge at `X = 0`, axial roller at `X = L`.
-    Pinned,
-    /// Clamp at `X = 0`, sliding clamp at `X = L`.
-    Clamped,
-    /// Clamp at `X = 0`, free end at `X = L`.
-    Cantilever,
-}
+/// The three classical column support pairs (spec Sec. 6), shared with the closed forms of
+/// `softbeam-model`: pinned = hinge + axial roller, clamped = clamp + sliding clamp,
+/// cantilever = clamp + free end.
+pub use softbeam_model::analytic::buckling::Support as ColumnSupports;

@@ -1,0 +1,209 @@
+//! Discrete critical loads against the closed forms of `softbeam-model` (spec Sec. 8), their
+//! observed convergence order, and a published value without closed form (Greenhill).
+
+use crate::critical::{critical_points, CriticalKind, CriticalOptions};
+use crate::linear_buckling::linear_buckling;
+use softbeam_incremental::{
+    ColumnSupports, Discretisation, Load, LoadKind, Resolution, Scene, Support,
+};
+use softbeam_model::analytic::buckling::closed_form;
+use softbeam_model::LawKind;
+
+fn discrete(
+    law: LawKind,
+    bc: ColumnSupports,
+    s: f64,
+    ne: usize,
+    order: usize,
+    count: usize,
+) -> Vec<f64> {
+    let sc = Scene::column(
+        law,
+        s,
+        bc,
+        Resolution {
+            elements: ne,
+            order,
+        },
+    );
+    let d = Discretisation::new(&sc).unwrap();
+    let r = critical_points(&d, count, &CriticalOptions::default()).unwrap();
+    for c in &r.points {
+        assert_eq!(c.kind, CriticalKind::Bifurcation, "{law} {bc}: {c:?}");
+        assert!(c.localised);
+        assert!(c.load_alignment < 1e-6, "{c:?}");
+    }
+    r.points.iter().map(|c| c.p).collect()
+}
+
+fn observed_order(law: LawKind, bc: ColumnSupports, order: usize, ns: [usize; 3]) -> f64 {
+    let exact = closed_form(law, bc, 10.0, 1).unwrap().load;
+    let e: Vec<f64> = ns
+        .iter()
+        .map(|&n| (discrete(law, bc, 10.0, n, order, 1)[0] / exact - 1.0).abs())
+        .collect();
+    (e[1] / e[2]).log2()
+}
+
+#[test]
+fn critical_loads_converge_at_the_theoretical_order() {
+    // Lagrange degree p with p-point Gauss: energy error O(h^p), eigenvalues O(h^2p);
+    // cubic Hermite: O(h^4). Observed on meshes 4-8-16 (p = 1: 8-16-32) at L/H = 10, mode 1;
+    // +-0.3 allows for the pre-asymptotic range.
+    let o1 = observed_order(LawKind::Timoshenko, ColumnSupports::Pinned, 1, [8, 16, 32]);
+    assert!((o1 - 2.0).abs() < 0.3, "p=1: {o1}");
+    let o2 = observed_order(LawKind::Timoshenko, ColumnSupports::Pinned, 2, [4, 8, 16]);
+    assert!((o2 - 4.0).abs() < 0.3, "p=2: {o2}");
+    let o3 = observed_order(
+        LawKind::Timoshenko,
+        ColumnSupports::Cantilever,
+        3,
+        [2, 4, 8],
+    );
+    assert!((o3 - 6.0).abs() < 0.4, "p=3: {o3}");
+    let oh = observed_order(
+        LawKind::EulerBernoulli,
+        ColumnSupports::Cantilever,
+        2,
+        [4, 8, 16],
+    );
+    assert!((oh - 4.0).abs() < 0.3, "hermite: {oh}");
+}
+
+#[test]
+fn fine_meshes_reach_the_closed_forms_to_1e_8() {
+    // Every law, every support pair, modes 1-3 where the law has them (EB has no mode 3 pinned
+    // at L/H = 10: spec Sec. 8 threshold). p = 3 with 48 elements (Hermite: 320): discretisation
+    // error below 1e-8 for modes 1-2 and 3e-8 for mode 3 (h^6 resp. h^4 from the measured
+    // errors at 32 elements), round-off ~1e-12.
+    for law in [
+        LawKind::Timoshenko,
+        LawKind::TimoshenkoExact,
+        LawKind::EulerBernoulli,
+        LawKind::Linear,
+        LawKind::LinearUnshearable,
+    ] {
+        for bc in [
+            ColumnSupports::Pinned,
+            ColumnSupports::Clamped,
+            ColumnSupports::Cantilever,
+        ] {
+            let exact: Vec<f64> = (1..=3)
+                .map_while(|m| closed_form(law, bc, 10.0, m).ok().map(|c| c.load))
+                .collect();
+            let hermite = law.law().shear() == softbeam_model::Constraint::Fixed;
+            for (m, e) in exact.iter().enumerate() {
+                // Lagrange p = 3, 48 elements: O(h^6), below 1e-8 for modes 1-2 and 3e-8 for
+                // mode 3. Hermite: O(h^4) with a round-off floor that rises as N^4 (5e-8 at 320
+                // elements for the cantilever), so 1e-8 is not reachable for every case near
+                // the EB threshold (clamped mode 1 at L/H = 10 is c = 0.13 of 0.25): 3e-8.
+                let (ne, order, tol) = match (hermite, m) {
+                    (false, 0 | 1) => (48, 3, 1e-8),
+                    (false, _) => (48, 3, 3e-8),
+                    (true, 0 | 1) => (160, 2, 3e-8),
+                    (true, _) => (320, 2, 3e-8),
+                };
+                let got = discrete(law, bc, 10.0, ne, order, m + 1)[m];
+                assert!(
+                    (got / e - 1.0).abs() < tol,
+                    "{law} {bc} mode {}: {got} vs {e}",
+                    m + 1
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn short_and_very_slender_beams_keep_their_accuracy() {
+    // L/H = 1 (cantilever: Timoshenko threshold 0.907) and L/H = 2 (pinned): 1e-9.
+    for (law, bc, s, ne) in [
+        (LawKind::Timoshenko, ColumnSupports::Cantilever, 1.0, 64),
+        (LawKind::Timoshenko, ColumnSupports::Pinned, 2.0, 64),
+        // Unshearable elements carry no shear constraint: full accuracy at L/H = 1e5
+        // (128 Hermite elements: discretisation error ~5e-10).
+        (LawKind::EulerBernoulli, ColumnSupports::Pinned, 1e5, 128),
+    ] {
+        let exact = closed_form(law, bc, s, 1).unwrap().load;
+        let got = discrete(law, bc, s, ne, 3, 1)[0];
+        assert!(
+            (got / exact - 1.0).abs() < 1e-9,
+            "{law} {bc} s={s}: {got} vs {exact}"
+        );
+    }
+    // Shearable elements at L/H = 1e5: the shear constraint (GA L^2 / EI = 3 s^2 = 3e10) costs
+    // ~eps * 3 s^2 * N of relative accuracy (measured 8e-5 with 16 cubic elements); 1e-3 bounds
+    // it here and documents the limitation.
+    let exact = closed_form(LawKind::Timoshenko, ColumnSupports::Pinned, 1e5, 1)
+        .unwrap()
+        .load;
+    let got = discrete(LawKind::Timoshenko, ColumnSupports::Pinned, 1e5, 16, 3, 1)[0];
+    assert!((got / exact - 1.0).abs() < 1e-3, "{got} vs {exact}");
+}
+
+#[test]
+fn no_critical_point_below_the_law_threshold_is_a_typed_outcome() {
+    // Timoshenko pinned has no bifurcation for L/H < pi/sqrt 3 = 1.81 (spec Sec. 8).
+    let sc = Scene::column(
+        LawKind::Timoshenko,
+        1.5,
+        ColumnSupports::Pinned,
+        Resolution {
+            elements: 8,
+            order: 2,
+        },
+    );
+    let d = Discretisation::new(&sc).unwrap();
+    let e = critical_points(&d, 1, &CriticalOptions::default()).unwrap_err();
+    assert!(!e.to_string().contains("NaN"), "{e}");
+}
+
+/// Clamped-free column under its own weight (axial dead load per reference length towards the
+/// clamp), load parameter `q L / (mu B H)`.
+fn self_weight_column(law: LawKind, s: f64, ne: usize) -> Scene {
+    Scene {
+        law,
+        slenderness: s,
+        left: Support::Clamped,
+        right: Support::Free,
+        loads: vec![Load::scaled(LoadKind::Distributed { force: [-1.0, 0.0] })],
+        resolution: Resolution {
+            elements: ne,
+            order: 3,
+        },
+    }
+}
+
+#[test]
+fn greenhill_self_weight_column() {
+    // Greenhill (1881), Timoshenko & Gere, Theory of Elastic Stability, Sec. 2.10:
+    // (q L^3 / EI)_cr = 7.837 for the linear law; the exact value (1.5 j)^2 with j the first
+    // zero of J_{-1/3} is 7.83735. At L/H = 1000 extensibility and shear shift it by O(1e-6).
+    let s = 1000.0;
+    let d = Discretisation::new(&self_weight_column(LawKind::Linear, s, 32)).unwrap();
+    let r = critical_points(&d, 1, &CriticalOptions::default()).unwrap();
+    let q_ei = 3.0 * s * s * r.points[0].p;
+    assert!((q_ei / 7.83735 - 1.0).abs() < 2e-5, "{q_ei}");
+    assert_eq!(r.points[0].kind, CriticalKind::Bifurcation);
+}
+
+#[test]
+fn linearised_buckling_agrees_with_the_finite_strain_load_for_slender_linear_beams() {
+    // For the linear law at L/H = 1000 pre-buckling deformation is O(P/EA) = O(1e-6): the
+    // linearised and the finite-strain critical loads agree to that order.
+    let sc = Scene::column(
+        LawKind::Linear,
+        1000.0,
+        ColumnSupports::Pinned,
+        Resolution {
+            elements: 16,
+            order: 3,
+        },
+    );
+    let d = Discretisation::new(&sc).unwrap();
+    let lin = linear_buckling(&d, 2).unwrap();
+    let fin = critical_points(&d, 2, &CriticalOptions::default()).unwrap();
+    for (l, f) in lin.iter().zip(&fin.points) {
+        assert!((l.p / f.p - 1.0).abs() < 1e-5, "{} vs {}", l.p, f.p);
+    }
+}
