@@ -5,6 +5,7 @@
 //! buckling eigenproblem for comparison ([`linear_buckling`]), and branch following through
 //! folds and bifurcation points ([`continuation`]).
 
+pub mod continuation;
 pub mod critical;
 pub mod linear_buckling;
 

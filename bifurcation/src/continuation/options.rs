@@ -1,0 +1,358 @@
+//! Validated options of a continuation run.
+//!
+//! [`ContinuationOptions`] is plain data (serde); [`ContinuationOptions::validate`] checks every
+//! field and names the offending one in a typed [`OptionsError`]. The tracer validates before it
+//! does any work.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Largest number of points a run may ask for (a safeguard against absurd input such as
+/// `1e12`: every point keeps its state vector).
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// Largest corrector iteration count a run may ask for.
+pub const MAX_CORRECTOR_ITERATIONS: usize = 1000;
+
+/// Largest number of localisation iterations per special point.
+pub const MAX_LOCALISATION_ITERATIONS: usize = 200;
+
+/// An invalid option: which field, its value, what is valid.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum OptionsError {
+    /// A field outside its valid range.
+    #[error("invalid continuation option {field} = {value}: must be {requirement}")]
+    Invalid {
+        /// The field name.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What is valid.
+        requirement: &'static str,
+    },
+}
+
+fn invalid(field: &'static str, value: f64, requirement: &'static str) -> OptionsError {
+    OptionsError::Invalid {
+        field,
+        value,
+        requirement,
+    }
+}
+
+/// How the path is parametrised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Pseudo-arclength continuation in `(u, p)` with the bordered solve (passes folds).
+    PseudoArclength,
+    /// Natural-parameter continuation: steps in `p`, Newton in `u` at fixed `p`, tangent
+    /// predictor `du/dp = -K^-1 dR/dp`. Cannot pass a fold (it stops there with
+    /// [`super::StopReason::StepTooSmall`]); the simple fallback.
+    Natural,
+}
+
+/// Initial direction of the path when it starts from an equilibrium without a given tangent.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Direction {
+    /// `dp/ds > 0` at the start.
+    IncreasingLoad,
+    /// `dp/ds < 0` at the start.
+    DecreasingLoad,
+}
+
+/// A scalar field value that can be monitored.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Quantity {
+    /// Cross-section rotation `phi` (rad) at `X / L = at`.
+    Rotation {
+        /// Position `X / L`.
+        at: f64,
+    },
+    /// Transverse displacement `v = y / L` at `X / L = at`.
+    Deflection {
+        /// Position `X / L`.
+        at: f64,
+    },
+    /// Axial displacement `u = (x - X) / L` at `X / L = at`.
+    AxialDisplacement {
+        /// Position `X / L`.
+        at: f64,
+    },
+}
+
+impl Quantity {
+    /// The position `X / L`.
+    pub fn at(self) -> f64 {
+        match self {
+            Quantity::Rotation { at }
+            | Quantity::Deflection { at }
+            | Quantity::AxialDisplacement { at } => at,
+        }
+    }
+
+    /// The value on state `u` of `disc`.
+    pub fn value(self, disc: &softbeam_incremental::Discretisation, u: &[f64]) -> f64 {
+        let (ux, vy, phi) = disc.field(u, self.at());
+        match self {
+            Quantity::Rotation { .. } => phi,
+            Quantity::Deflection { .. } => vy,
+            Quantity::AxialDisplacement { .. } => ux,
+        }
+    }
+}
+
+/// Stop when `|quantity| >= bound` (the crossing is localised: the last point has
+/// `|quantity| = bound` to the localisation tolerance).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MonitorBound {
+    /// What is monitored.
+    pub quantity: Quantity,
+    /// The bound on its absolute value (`> 0`).
+    pub bound: f64,
+}
+
+/// Options of a continuation run. Step lengths are in the scaled arclength of
+/// [`super::palc`]: `ds^2 = |du|^2 / n + (dp / p_ref)^2`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ContinuationOptions {
+    /// Parametrisation.
+    pub method: Method,
+    /// Initial step length.
+    pub ds0: f64,
+    /// Smallest step length: a step that fails at `ds_min` stops the run.
+    pub ds_min: f64,
+    /// Largest step length.
+    pub ds_max: f64,
+    /// Largest number of delivered points (regular and special), `1..=MAX_POINTS`.
+    pub max_points: usize,
+    /// Lower load bound `p_min` (`mu B H`, or `mu B H / L` for distributed loads): the run
+    /// stops where `p` reaches it (localised).
+    pub p_min: f64,
+    /// Upper load bound `p_max` (localised like `p_min`).
+    pub p_max: f64,
+    /// Optional monitored quantity and its bound.
+    pub monitor: Option<MonitorBound>,
+    /// Corrector iterations the step control aims at.
+    pub target_iterations: usize,
+    /// Corrector iterations after which a step is rejected and halved.
+    pub max_corrector_iterations: usize,
+    /// Largest angle (rad) between successive unit tangents; a step exceeding it is rejected
+    /// and halved, and steps are sized to aim at half of it.
+    pub max_angle: f64,
+    /// Largest step growth factor per accepted step (`> 1`).
+    pub max_growth: f64,
+    /// Newton tolerance: `||R||_inf <= rtol * force_scale(p)` (as in
+    /// `softbeam_incremental::newton`).
+    pub rtol: f64,
+    /// Load scale `p_ref` of the arclength; `None`: `EI / L^2 = 1 / (3 s^2)` in `mu B H`, so
+    /// that `p / p_ref` is `F L^2 / EI` (or `q L^3 / EI` for distributed loads).
+    pub load_scale: Option<f64>,
+    /// Initial direction when the start has no given tangent.
+    pub direction: Direction,
+    /// Detect and localise folds (sign changes of `dp/ds`).
+    pub detect_folds: bool,
+    /// Detect and localise branch points (stability-index changes without a fold).
+    pub detect_branch_points: bool,
+    /// Detect and localise the first loss of the law's convexity at some Gauss point.
+    pub detect_convexity_loss: bool,
+    /// Stop at the first convexity loss (default `false`: the path continues through the law's
+    /// softening, e.g. past its moment capacity).
+    pub stop_at_convexity_loss: bool,
+    /// Localisation tolerance on the step length, relative to the bracketing step.
+    pub localisation_tol: f64,
+    /// Most localisation iterations per special point.
+    pub max_localisation_iterations: usize,
+}
+
+impl Default for ContinuationOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::PseudoArclength,
+            ds0: 0.05,
+            ds_min: 1e-8,
+            ds_max: 1.0,
+            max_points: 500,
+            p_min: f64::NEG_INFINITY,
+            p_max: f64::INFINITY,
+            monitor: None,
+            target_iterations: 5,
+            max_corrector_iterations: 12,
+            max_angle: 0.3,
+            max_growth: 2.0,
+            rtol: 1e-10,
+            load_scale: None,
+            direction: Direction::IncreasingLoad,
+            detect_folds: true,
+            detect_branch_points: true,
+            detect_convexity_loss: true,
+            stop_at_convexity_loss: false,
+            localisation_tol: 1e-9,
+            max_localisation_iterations: 60,
+        }
+    }
+}
+
+fn positive(field: &'static str, v: f64) -> Result<(), OptionsError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "finite and > 0"))
+    }
+}
+
+impl ContinuationOptions {
+    /// Checks every field; the error names the first offending one.
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        positive("ds0", self.ds0)?;
+        positive("ds_min", self.ds_min)?;
+        positive("ds_max", self.ds_max)?;
+        if self.ds_min > self.ds0 {
+            return Err(invalid("ds_min", self.ds_min, "<= ds0"));
+        }
+        if self.ds0 > self.ds_max {
+            return Err(invalid("ds0", self.ds0, "<= ds_max"));
+        }
+        if self.max_points == 0 || self.max_points > MAX_POINTS {
+            return Err(invalid(
+                "max_points",
+                self.max_points as f64,
+                "an integer in 1..=10000000",
+            ));
+        }
+        if self.p_min.is_nan() {
+            return Err(invalid("p_min", self.p_min, "a number (may be -inf)"));
+        }
+        if self.p_max.is_nan() || self.p_max <= self.p_min {
+            return Err(invalid(
+                "p_max",
+                self.p_max,
+                "a number > p_min (may be +inf)",
+            ));
+        }
+        if let Some(m) = &self.monitor {
+            let at = m.quantity.at();
+            if !(0.0..=1.0).contains(&at) {
+                return Err(invalid("monitor.quantity.at", at, "in [0, 1] (X / L)"));
+            }
+            positive("monitor.bound", m.bound)?;
+        }
+        if self.max_corrector_iterations == 0
+            || self.max_corrector_iterations > MAX_CORRECTOR_ITERATIONS
+        {
+            return Err(invalid(
+                "max_corrector_iterations",
+                self.max_corrector_iterations as f64,
+                "an integer in 1..=1000",
+            ));
+        }
+        if self.target_iterations == 0 || self.target_iterations > self.max_corrector_iterations {
+            return Err(invalid(
+                "target_iterations",
+                self.target_iterations as f64,
+                "an integer in 1..=max_corrector_iterations",
+            ));
+        }
+        if !(self.max_angle > 0.0 && self.max_angle <= std::f64::consts::FRAC_PI_2) {
+            return Err(invalid("max_angle", self.max_angle, "in (0, pi/2] rad"));
+        }
+        if !(self.max_growth.is_finite() && self.max_growth > 1.0) {
+            return Err(invalid("max_growth", self.max_growth, "finite and > 1"));
+        }
+        if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
+            return Err(invalid("rtol", self.rtol, "in (0, 1)"));
+        }
+        if let Some(s) = self.load_scale {
+            positive("load_scale", s)?;
+        }
+        if !(self.localisation_tol.is_finite()
+            && self.localisation_tol > 0.0
+            && self.localisation_tol < 1.0)
+        {
+            return Err(invalid(
+                "localisation_tol",
+                self.localisation_tol,
+                "in (0, 1)",
+            ));
+        }
+        if self.max_localisation_iterations > MAX_LOCALISATION_ITERATIONS {
+            return Err(invalid(
+                "max_localisation_iterations",
+                self.max_localisation_iterations as f64,
+                "an integer in 0..=200",
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_fields_are_named() {
+        ContinuationOptions::default().validate().unwrap();
+        let cases: Vec<(ContinuationOptions, &str)> = vec![
+            (
+                ContinuationOptions {
+                    max_points: 1_000_000_000_000,
+                    ..Default::default()
+                },
+                "max_points",
+            ),
+            (
+                ContinuationOptions {
+                    ds_min: 1.0,
+                    ..Default::default()
+                },
+                "ds_min",
+            ),
+            (
+                ContinuationOptions {
+                    ds0: 2.0,
+                    ..Default::default()
+                },
+                "ds0",
+            ),
+            (
+                ContinuationOptions {
+                    ds_max: f64::NAN,
+                    ..Default::default()
+                },
+                "ds_max",
+            ),
+            (
+                ContinuationOptions {
+                    p_max: -1.0,
+                    p_min: 0.0,
+                    ..Default::default()
+                },
+                "p_max",
+            ),
+            (
+                ContinuationOptions {
+                    max_angle: 3.0,
+                    ..Default::default()
+                },
+                "max_angle",
+            ),
+            (
+                ContinuationOptions {
+                    monitor: Some(MonitorBound {
+                        quantity: Quantity::Rotation { at: 2.0 },
+                        bound: 1.0,
+                    }),
+                    ..Default::default()
+                },
+                "monitor.quantity.at",
+            ),
+        ];
+        for (o, field) in cases {
+            let e = o.validate().unwrap_err();
+            assert!(e.to_string().contains(field), "{field}: {e}");
+        }
+    }
+}

@@ -1,0 +1,750 @@
+//! Pseudo-arclength continuation (PALC) with a bordered solve on the banded factorisation.
+//!
+//! ## Scaled arclength
+//! Unknowns `u` (displacements `/ L`, rotations in rad, Hermite slopes) and the load parameter
+//! `p` (in `mu B H`, tiny for slender beams: `P_E = pi^2 / (3 s^2)`) are made commensurate by
+//! the weighted inner product
+//! `<(a, alpha), (b, beta)>_W = (a . b) / n + alpha beta / p_ref^2`,
+//! `n` = number of unknowns (so the `u` part is an RMS, independent of the mesh) and
+//! `p_ref` = [`ContinuationOptions::load_scale`], by default `EI / L^2 = 1 / (3 s^2)`: a unit
+//! step in `p` alone is a unit step in `F L^2 / EI` (resp. `q L^3 / EI`). This is
+//! BifurcationKit's theta-weighted norm with `theta / (1 - theta) = p_ref^2 / n`.
+//!
+//! ## Corrector
+//! From the last point `x_A = (u_A, p_A)` with unit tangent `t_A = (t_u, t_p)`, the predictor
+//! is `x_A + ds t_A`; Newton solves
+//! `R(u, p) = 0`, `N(u, p) = <t_A, x - x_A>_W - ds = 0`
+//! by the bordered system
+//! ```text
+//! [ K            R_p      ] [du]     [R]
+//! [ t_u^T / n    t_p/p_ref^2 ] [dp] = -[N]
+//! ```
+//! solved with the factorisation of `K` only (two solves): `K a = -R`, `K b = R_p`, then
+//! `dp = -(N + <t_u, a>/n) / (t_p/p_ref^2 - <t_u, b>/n)`, `du = a - dp b`. Exact while `K` and
+//! the bordered matrix are non-singular, which holds at folds (the bordered matrix is regular
+//! there) and everywhere but exactly at branch points. A correction that leaves the law's domain
+//! (or reverses an unshearable element's tangent) is halved, up to 10 times. Converged when
+//! `||R||_inf <= rtol * force_scale(p)` (the Newton test of `softbeam_incremental::newton`);
+//! `N = 0` holds after every full step because `N` is linear.
+//!
+//! ## Tangent
+//! At the converged point, the same bordered matrix with right-hand side `(0, 1)`:
+//! `K b = R_p`, `t_p = 1 / (t_{A,p}/p_ref^2 - <t_{A,u}, b>/n)`, `t_u = -t_p b`, normalised in
+//! `W`. This is regular through folds and orients the new tangent along the old one
+//! (`<t, t_A>_W > 0`), so `dp/ds = t_p` changes sign exactly at folds. One extra solve.
+//!
+//! ## Step control
+//! A step is rejected and halved when the corrector fails (domain left, no convergence within
+//! `max_corrector_iterations`, or, from the third iteration on, a residual above the
+//! predictor's: the step is shrunk before Newton wanders off) or when the tangent turns by more than
+//! `max_angle`. After an accepted step with `k` iterations and tangent turn `alpha`,
+//! `ds <- ds * min(sqrt(target / k) in [1/2, max_growth], max_angle / (2 alpha))`, clamped to
+//! `[ds_min, ds_max]`. A failure at `ds_min` stops the run ([`StopReason::StepTooSmall`], or
+//! [`StopReason::LawLimit`] when the cause was the law's domain).
+//!
+//! ## Natural parameter
+//! [`Method::Natural`]: `p = p_A + ds p_ref` (sign from the initial direction), predictor
+//! `u_A + (dp / t_p) t_u`, Newton in `u` at fixed `p` with the same factorisation; stops at a
+//! fold with `StepTooSmall`.
+
+use super::events;
+use super::options::{ContinuationOptions, Direction, Method, OptionsError};
+use super::{first_non_convex, BranchPoint, SpecialKind, SpecialPoint, StepFailure, StopReason};
+use softbeam_incremental::band::BandMatrix;
+use softbeam_incremental::linsolve::{Factor, SingularTangent};
+use softbeam_incremental::newton::{norm_inf, solve as newton_solve, NewtonOptions};
+use softbeam_incremental::{Discretisation, EvalError, Need, SolveError, Stats};
+use std::collections::VecDeque;
+use std::ops::ControlFlow;
+use thiserror::Error;
+
+/// A unit tangent `(du/ds, dp/ds)` in the scaled norm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tangent {
+    /// `du/ds`.
+    pub u: Vec<f64>,
+    /// `dp/ds`.
+    pub p: f64,
+}
+
+/// Why a run could not start.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ContinuationError {
+    /// Invalid options.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// The start state has the wrong length.
+    #[error("start state has {got} unknowns, the discretisation has {expected}")]
+    StateLength {
+        /// Length given.
+        got: usize,
+        /// Length expected.
+        expected: usize,
+    },
+    /// The start load is not finite.
+    #[error("start load p = {0} is not finite")]
+    StartLoad(f64),
+    /// No equilibrium at the start load.
+    #[error("no equilibrium at the start: {0}")]
+    Start(#[from] SolveError),
+    /// The start tangent could not be formed.
+    #[error("start tangent: {0}")]
+    StartTangent(StepFailure),
+}
+
+/// The weighted inner product of the scaled arclength.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Metric {
+    pub wu: f64,
+    pub wp: f64,
+}
+
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl Metric {
+    /// The metric of the scaled arclength for `disc` under `opts`.
+    pub fn new(disc: &Discretisation, opts: &ContinuationOptions) -> Self {
+        let s = disc.slenderness();
+        let p_ref = opts.load_scale.unwrap_or(1.0 / (3.0 * s * s));
+        Metric {
+            wu: 1.0 / disc.ndof() as f64,
+            wp: 1.0 / (p_ref * p_ref),
+        }
+    }
+    pub fn inner(&self, au: &[f64], ap: f64, bu: &[f64], bp: f64) -> f64 {
+        self.wu * dot(au, bu) + self.wp * ap * bp
+    }
+    pub fn normalise(&self, t: &mut Tangent) -> Option<()> {
+        let n = self.inner(&t.u, t.p, &t.u, t.p).sqrt();
+        if !(n.is_finite() && n > 0.0) {
+            return None;
+        }
+        t.u.iter_mut().for_each(|v| *v /= n);
+        t.p /= n;
+        Some(())
+    }
+}
+
+/// A corrected equilibrium on the branch.
+#[derive(Debug, Clone)]
+pub(crate) struct State {
+    pub u: Vec<f64>,
+    pub p: f64,
+    pub residual: f64,
+    pub iterations: usize,
+    pub tangent: Tangent,
+    pub index: Option<usize>,
+}
+
+/// A corrected equilibrium with its tangent matrix and factorisation.
+pub(crate) struct Solved {
+    pub st: State,
+    pub k: BandMatrix,
+    pub factor: Factor,
+}
+
+/// The point the next step starts from.
+#[derive(Debug, Clone)]
+pub(crate) struct Base {
+    pub u: Vec<f64>,
+    pub p: f64,
+    pub t: Tangent,
+    pub s: f64,
+    /// Index used for branch-point detection (`None`: skip detection on the next step, e.g.
+    /// when starting on a branch point).
+    pub index: Option<usize>,
+    pub convex: bool,
+}
+
+/// A continuation run: an iterator of [`BranchPoint`]s.
+pub struct Continuation<'a> {
+    pub(crate) disc: &'a Discretisation,
+    pub(crate) opts: ContinuationOptions,
+    pub(crate) metric: Metric,
+    /// Sign of the natural-parameter steps.
+    natural_sign: f64,
+    base: Base,
+    ds: f64,
+    pending: VecDeque<BranchPoint>,
+    stop: Option<StopReason>,
+    delivered: usize,
+    specials: Vec<SpecialPoint>,
+    pub(crate) stats: Stats,
+    rejected: usize,
+}
+
+/// A finished run: every delivered point, the special points, the stop reason, work counters.
+#[derive(Debug, Clone)]
+pub struct Branch {
+    /// Delivered points in order (special points included, each with its `special`).
+    pub points: Vec<BranchPoint>,
+    /// All special points, including a law-domain stop that has no point of its own.
+    pub special_points: Vec<SpecialPoint>,
+    /// Why the run stopped.
+    pub stop: StopReason,
+    /// Work counters (assemblies, factorisations, corrector iterations).
+    pub stats: Stats,
+    /// Rejected (halved) steps.
+    pub rejected_steps: usize,
+}
+
+impl Branch {
+    /// Points that are special, with their kind.
+    pub fn specials(&self) -> impl Iterator<Item = (&BranchPoint, &SpecialPoint)> {
+        self.points
+            .iter()
+            .filter_map(|p| p.special.as_ref().map(|s| (p, s)))
+    }
+}
+
+impl<'a> Continuation<'a> {
+    /// Starts at an equilibrium near `(u0, p0)` (Newton at `p0` from `u0`), in the direction
+    /// [`ContinuationOptions::direction`].
+    pub fn new(
+        disc: &'a Discretisation,
+        u0: &[f64],
+        p0: f64,
+        opts: ContinuationOptions,
+    ) -> Result<Self, ContinuationError> {
+        let sign = match opts.direction {
+            Direction::IncreasingLoad => 1.0,
+            Direction::DecreasingLoad => -1.0,
+        };
+        let border = Tangent {
+            u: vec![0.0; disc.ndof()],
+            p: sign,
+        };
+        Self::start(disc, u0, p0, border, true, None, opts)
+    }
+
+    /// Starts at an equilibrium near `(u0, p0)` with the given initial tangent (normalised
+    /// here; its orientation is kept). Branch-point detection is skipped on the first step, and
+    /// `start_special` (e.g. the branch point switched at) is attached to the start point.
+    pub fn with_tangent(
+        disc: &'a Discretisation,
+        u0: &[f64],
+        p0: f64,
+        tangent: Tangent,
+        start_special: Option<SpecialPoint>,
+        opts: ContinuationOptions,
+    ) -> Result<Self, ContinuationError> {
+        Self::start(disc, u0, p0, tangent, false, start_special, opts)
+    }
+
+    fn start(
+        disc: &'a Discretisation,
+        u0: &[f64],
+        p0: f64,
+        tangent: Tangent,
+        border: bool,
+        start_special: Option<SpecialPoint>,
+        opts: ContinuationOptions,
+    ) -> Result<Self, ContinuationError> {
+        opts.validate()?;
+        let n = disc.ndof();
+        if u0.len() != n || tangent.u.len() != n {
+            return Err(ContinuationError::StateLength {
+                got: if u0.len() != n {
+                    u0.len()
+                } else {
+                    tangent.u.len()
+                },
+                expected: n,
+            });
+        }
+        if !p0.is_finite() {
+            return Err(ContinuationError::StartLoad(p0));
+        }
+        let metric = Metric::new(disc, &opts);
+        let mut stats = Stats::default();
+        let newton = NewtonOptions {
+            max_iterations: opts.max_corrector_iterations.max(40),
+            rtol: opts.rtol,
+            ..NewtonOptions::default()
+        };
+        let eq = newton_solve(disc, u0, p0, &newton, &mut stats)?;
+        let ev = disc
+            .evaluate(
+                &eq.u,
+                p0,
+                Need {
+                    residual: false,
+                    tangent: true,
+                },
+            )
+            .map_err(|e| ContinuationError::StartTangent(StepFailure::LawLimit(e)))?;
+        stats.tangents += 1;
+        let k = ev.tangent.ok_or_else(|| {
+            ContinuationError::StartTangent(StepFailure::Singular(SingularTangent {
+                n,
+                reason: "no tangent".into(),
+            }))
+        })?;
+        let factor = Factor::new(&k)
+            .map_err(|e| ContinuationError::StartTangent(StepFailure::Singular(e)))?;
+        stats.factorisations += 1;
+        let index = factor.negative_eigenvalues();
+        let mut t = tangent;
+        let t = if border {
+            // Tangent from the bordered system with border (0, +-1): dp/ds has that sign.
+            bordered_tangent(disc, &metric, &factor, &eq.u, &t)
+                .map_err(ContinuationError::StartTangent)?
+        } else {
+            metric.normalise(&mut t).ok_or_else(|| {
+                ContinuationError::StartTangent(StepFailure::Singular(SingularTangent {
+                    n,
+                    reason: "zero start tangent".into(),
+                }))
+            })?;
+            t
+        };
+        let natural_sign = if t.p >= 0.0 { 1.0 } else { -1.0 };
+        let convex = first_non_convex(disc, &eq.u).is_none();
+        let start = BranchPoint {
+            step: 0,
+            p: p0,
+            u: eq.u.clone(),
+            s: 0.0,
+            dp_ds: t.p,
+            stability_index: index,
+            residual: eq.residual,
+            newton_iterations: eq.iterations,
+            ds: 0.0,
+            special: start_special.clone(),
+        };
+        let mut specials = Vec::new();
+        if let Some(sp) = start_special {
+            specials.push(sp);
+        }
+        let ds = opts.ds0;
+        Ok(Self {
+            disc,
+            metric,
+            natural_sign,
+            base: Base {
+                u: eq.u,
+                p: p0,
+                t,
+                s: 0.0,
+                index: if border { index } else { None },
+                convex,
+            },
+            ds,
+            pending: VecDeque::from([start]),
+            stop: None,
+            delivered: 0,
+            specials,
+            stats,
+            rejected: 0,
+            opts,
+        })
+    }
+
+    /// The options in force.
+    pub fn options(&self) -> &ContinuationOptions {
+        &self.opts
+    }
+
+    /// Why the run stopped (`None` while it goes on).
+    pub fn stop_reason(&self) -> Option<&StopReason> {
+        self.stop.as_ref()
+    }
+
+    /// Special points found so far.
+    pub fn special_points(&self) -> &[SpecialPoint] {
+        &self.specials
+    }
+
+    /// Work counters so far.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// Runs to the end and collects everything.
+    pub fn run(self) -> Branch {
+        self.run_with(|_| ControlFlow::Continue(()))
+    }
+
+    /// Runs to the end, showing each point to `observer` as it is computed; `Break` stops the
+    /// run ([`StopReason::Observer`]) after that point.
+    pub fn run_with(mut self, mut observer: impl FnMut(&BranchPoint) -> ControlFlow<()>) -> Branch {
+        let mut points = Vec::new();
+        while let Some(pt) = self.next() {
+            let brk = observer(&pt).is_break();
+            points.push(pt);
+            if brk {
+                if self.stop.is_none() || !self.pending.is_empty() {
+                    self.stop = Some(StopReason::Observer);
+                }
+                break;
+            }
+        }
+        Branch {
+            points,
+            special_points: self.specials,
+            stop: self.stop.unwrap_or(StopReason::Observer),
+            stats: self.stats,
+            rejected_steps: self.rejected,
+        }
+    }
+
+    /// The point `x_A + sigma t_A` corrected (PALC hyperplane or fixed load).
+    pub(crate) fn correct(&mut self, sigma: f64) -> Result<Solved, StepFailure> {
+        let base = self.base.clone();
+        correct(
+            self.disc,
+            &self.opts,
+            &self.metric,
+            &base,
+            sigma,
+            self.natural_sign,
+            &mut self.stats,
+        )
+    }
+
+    pub(crate) fn base(&self) -> &Base {
+        &self.base
+    }
+
+    fn point(&self, sol: &State, sigma: f64, special: Option<SpecialPoint>) -> BranchPoint {
+        BranchPoint {
+            step: 0,
+            p: sol.p,
+            u: sol.u.clone(),
+            s: self.base.s + sigma,
+            dp_ds: sol.tangent.p,
+            stability_index: sol.index,
+            residual: sol.residual,
+            newton_iterations: sol.iterations,
+            ds: sigma,
+            special,
+        }
+    }
+
+    /// One accepted step: fills `pending` (special points, then the new point) or sets `stop`.
+    fn advance(&mut self) {
+        let o = self.opts.clone();
+        let mut ds = self.ds;
+        let (sol, angle) = loop {
+            match self.correct(ds) {
+                Ok(sol) => {
+                    let t = &sol.st.tangent;
+                    let c = self
+                        .metric
+                        .inner(&self.base.t.u, self.base.t.p, &t.u, t.p)
+                        .clamp(-1.0, 1.0);
+                    let angle = c.acos();
+                    let sep = events::needs_separation(&self.opts, &self.base, &sol.st);
+                    if (angle > o.max_angle || sep) && ds > o.ds_min {
+                        self.rejected += 1;
+                        ds = (ds * 0.5).max(o.ds_min);
+                        continue;
+                    }
+                    break (sol, angle);
+                }
+                Err(fail) => {
+                    self.rejected += 1;
+                    if ds <= o.ds_min {
+                        self.fail(ds, fail);
+                        return;
+                    }
+                    ds = (ds * 0.5).max(o.ds_min);
+                }
+            }
+        };
+        // Special points and stop events between the base and the new point.
+        let (found, sol) = events::scan(self, sol, ds);
+        let mut stop_here = None;
+        let mut last_sigma = 0.0f64;
+        for ev in found {
+            last_sigma = last_sigma.max(ev.sigma);
+            let pt = self.point(&ev.state, ev.sigma, ev.special.clone());
+            if let Some(sp) = ev.special {
+                self.specials.push(sp);
+            }
+            self.pending.push_back(pt);
+            if let Some(st) = ev.stop {
+                stop_here = Some(st);
+                break;
+            }
+        }
+        if let Some(st) = stop_here {
+            self.stop = Some(st);
+            return;
+        }
+        if last_sigma < ds {
+            // (An event whose localisation stayed at B is B itself, already delivered.)
+            let pt = self.point(&sol, ds, None);
+            self.pending.push_back(pt);
+        }
+        // Step control for the next step.
+        let iters = sol.iterations.max(1) as f64;
+        let mut f = (o.target_iterations as f64 / iters)
+            .sqrt()
+            .clamp(0.5, o.max_growth);
+        if angle > 0.0 {
+            f = f.min((0.5 * o.max_angle / angle).max(0.25));
+        }
+        self.ds = (ds * f).clamp(o.ds_min, o.ds_max);
+        let convex = first_non_convex(self.disc, &sol.u).is_none();
+        self.base = Base {
+            u: sol.u,
+            p: sol.p,
+            t: sol.tangent,
+            s: self.base.s + ds,
+            index: sol.index,
+            convex,
+        };
+    }
+
+    fn fail(&mut self, ds: f64, fail: StepFailure) {
+        if let StepFailure::LawLimit(e) = &fail {
+            let b = &self.base;
+            self.specials.push(SpecialPoint {
+                kind: SpecialKind::LawLimit(super::LawLimitEvent::Domain(e.clone())),
+                p: b.p,
+                s: b.s,
+                bracket_p: (b.p, b.p + ds * b.t.p),
+                bracket_s: (b.s, b.s + ds),
+                localised: false,
+                iterations: 0,
+                index_change: (b.index, None),
+                eigenvalue: None,
+                null_vector: None,
+                branch_tangent: None,
+            });
+            self.stop = Some(StopReason::LawLimit { error: e.clone() });
+        } else {
+            self.stop = Some(StopReason::StepTooSmall { ds, cause: fail });
+        }
+    }
+}
+
+impl Iterator for Continuation<'_> {
+    type Item = BranchPoint;
+
+    fn next(&mut self) -> Option<BranchPoint> {
+        loop {
+            if self.delivered >= self.opts.max_points {
+                if self.stop.is_none() || !self.pending.is_empty() {
+                    self.stop = Some(StopReason::MaxPoints);
+                    self.pending.clear();
+                }
+                return None;
+            }
+            if let Some(mut pt) = self.pending.pop_front() {
+                pt.step = self.delivered;
+                self.delivered += 1;
+                return Some(pt);
+            }
+            if self.stop.is_some() {
+                return None;
+            }
+            self.advance();
+        }
+    }
+}
+
+/// The bordered tangent at `u` (factor of `K(u, p)` given), oriented along `border`.
+pub(crate) fn bordered_tangent(
+    disc: &Discretisation,
+    metric: &Metric,
+    factor: &Factor,
+    u: &[f64],
+    border: &Tangent,
+) -> Result<Tangent, StepFailure> {
+    let rp = disc.load_derivative(u);
+    let b = factor.solve(&rp).map_err(StepFailure::Singular)?;
+    let denom = metric.wp * border.p - metric.wu * dot(&border.u, &b);
+    let tp = 1.0 / denom;
+    let mut t = Tangent {
+        u: b.iter().map(|v| -tp * v).collect(),
+        p: tp,
+    };
+    metric.normalise(&mut t).ok_or_else(|| {
+        StepFailure::Singular(SingularTangent {
+            n: u.len(),
+            reason: "bordered tangent system singular".into(),
+        })
+    })?;
+    Ok(t)
+}
+
+fn evaluate(
+    disc: &Discretisation,
+    u: &[f64],
+    p: f64,
+    stats: &mut Stats,
+) -> Result<(Vec<f64>, BandMatrix), EvalError> {
+    let ev = disc.evaluate(
+        u,
+        p,
+        Need {
+            residual: true,
+            tangent: true,
+        },
+    )?;
+    stats.residuals += 1;
+    stats.tangents += 1;
+    // The tangent was requested, so it is present.
+    let k = ev
+        .tangent
+        .unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
+    Ok((ev.residual, k))
+}
+
+/// The corrector from `base` with step `sigma` (see the module documentation).
+pub(crate) fn correct(
+    disc: &Discretisation,
+    opts: &ContinuationOptions,
+    metric: &Metric,
+    base: &Base,
+    sigma: f64,
+    natural_sign: f64,
+    stats: &mut Stats,
+) -> Result<Solved, StepFailure> {
+    let natural = opts.method == Method::Natural;
+    let p_ref = (1.0 / metric.wp).sqrt();
+    let (mut u, mut p): (Vec<f64>, f64) = if natural {
+        let dp = natural_sign * sigma * p_ref;
+        let scale = if base.t.p.abs() > 1e-12 {
+            dp / base.t.p
+        } else {
+            0.0
+        };
+        (
+            base.u
+                .iter()
+                .zip(&base.t.u)
+                .map(|(a, t)| a + scale * t)
+                .collect(),
+            base.p + dp,
+        )
+    } else {
+        (
+            base.u
+                .iter()
+                .zip(&base.t.u)
+                .map(|(a, t)| a + sigma * t)
+                .collect(),
+            base.p + sigma * base.t.p,
+        )
+    };
+    if !disc.step_is_continuous(&base.u, &u) {
+        return Err(StepFailure::Discontinuous);
+    }
+    let (mut r, mut k) = evaluate(disc, &u, p, stats).map_err(StepFailure::LawLimit)?;
+    let mut rn = norm_inf(&r);
+    let mut history: Vec<f64> = vec![rn];
+    let mut last_step = f64::INFINITY;
+    for it in 0..=opts.max_corrector_iterations {
+        // Residual test of `softbeam_incremental::newton`; or, once the residual is below the
+        // attainable accuracy of a backward-stable solve (`~ 45 eps ||K||_max ||u||_inf`; the
+        // membrane stiffness `EA / h` of slender members puts this above `rtol * force_scale`
+        // at `L/H >~ 1e3`), stagnation (less than a factor 4 gained in the last iteration).
+        let tol = opts.rtol * disc.force_scale(p);
+        let n_h = history.len();
+        let stagnated =
+            n_h >= 3 && rn <= 1e-14 * k.max_abs() * norm_inf(&u) && rn > 0.25 * history[n_h - 2];
+        let floor = stagnated || (last_step <= 1e-13 * norm_inf(&u).max(1e-300) && rn <= 1e3 * tol);
+        let factor = Factor::new(&k).map_err(StepFailure::Singular)?;
+        stats.factorisations += 1;
+        if rn <= tol || floor {
+            let tangent = bordered_tangent(disc, metric, &factor, &u, &base.t)?;
+            let index = factor.negative_eigenvalues();
+            return Ok(Solved {
+                st: State {
+                    u,
+                    p,
+                    residual: rn,
+                    iterations: it,
+                    tangent,
+                    index,
+                },
+                k,
+                factor,
+            });
+        }
+        if it == opts.max_corrector_iterations
+            || !rn.is_finite()
+            || (it >= 2 && rn > history[0] && rn > 1e3 * tol && !stagnated)
+        {
+            return Err(StepFailure::Diverged {
+                iterations: it,
+                residual: rn,
+            });
+        }
+        stats.iterations += 1;
+        let neg: Vec<f64> = r.iter().map(|v| -v).collect();
+        let a = factor.solve(&neg).map_err(StepFailure::Singular)?;
+        let (du, dp) = if natural {
+            (a, 0.0)
+        } else {
+            let rp = disc.load_derivative(&u);
+            let b = factor.solve(&rp).map_err(StepFailure::Singular)?;
+            let du_a: Vec<f64> = u.iter().zip(&base.u).map(|(x, y)| x - y).collect();
+            let nres = metric.inner(&base.t.u, base.t.p, &du_a, p - base.p) - sigma;
+            let denom = metric.wp * base.t.p - metric.wu * dot(&base.t.u, &b);
+            let dp = -(nres + metric.wu * dot(&base.t.u, &a)) / denom;
+            if !dp.is_finite() {
+                return Err(StepFailure::Singular(SingularTangent {
+                    n: u.len(),
+                    reason: "bordered system singular".into(),
+                }));
+            }
+            (a.iter().zip(&b).map(|(x, y)| x - dp * y).collect(), dp)
+        };
+        // Damping only to stay inside the law's domain / keep tangents continuous.
+        let mut alpha = 1.0;
+        let mut last_err = None;
+        let mut accepted = None;
+        for _ in 0..=10 {
+            let tu: Vec<f64> = u.iter().zip(&du).map(|(x, d)| x + alpha * d).collect();
+            let tp = p + alpha * dp;
+            if !disc.step_is_continuous(&u, &tu) {
+                last_err = Some(StepFailure::Discontinuous);
+                alpha *= 0.5;
+                stats.backtracks += 1;
+                continue;
+            }
+            match evaluate(disc, &tu, tp, stats) {
+                Ok((rr, kk)) => {
+                    accepted = Some((tu, tp, rr, kk));
+                    break;
+                }
+                Err(e) => {
+                    last_err = Some(StepFailure::LawLimit(e));
+                    alpha *= 0.5;
+                    stats.backtracks += 1;
+                }
+            }
+        }
+        match accepted {
+            Some((tu, tp, rr, kk)) => {
+                last_step = if alpha == 1.0 {
+                    norm_inf(&du)
+                } else {
+                    f64::INFINITY
+                };
+                u = tu;
+                p = tp;
+                r = rr;
+                k = kk;
+                rn = norm_inf(&r);
+                history.push(rn);
+            }
+            None => {
+                return Err(last_err.unwrap_or(StepFailure::Diverged {
+                    iterations: it + 1,
+                    residual: rn,
+                }))
+            }
+        }
+    }
+    Err(StepFailure::Diverged {
+        iterations: opts.max_corrector_iterations,
+        residual: rn,
+    })
+}
