@@ -19,7 +19,7 @@
 //! and one subspace iteration (`O(N)` per sweep).
 
 use serde::{Deserialize, Serialize};
-use softbeam_incremental::newton::{norm2, norm_inf};
+use softbeam_incremental::newton::norm2;
 use softbeam_incremental::{
     solve, Discretisation, Linearisation, LinearisationError, NewtonOptions, SolveError, Stats,
 };
@@ -85,6 +85,8 @@ pub struct CriticalPoint {
     pub load_alignment: f64,
     /// Midline stretch `a` at the Gauss point nearest `X = L/2`.
     pub stretch_mid: f64,
+    /// `1 - a` there, without cancellation (full relative precision for slender beams).
+    pub strain_mid: f64,
     /// Smallest midline stretch along the beam.
     pub stretch_min: f64,
     /// The state `u` at the critical load.
@@ -316,34 +318,35 @@ fn locate(
     count: usize,
 ) -> Result<(), CriticalError> {
     let rtol = ctx.opts.rtol;
-    let mut lo = PathState {
-        p: a.p,
-        u: a.u.clone(),
-        index: a.index,
+    let copy = |s: &PathState| PathState {
+        p: s.p,
+        u: s.u.clone(),
+        index: s.index,
     };
-    let mut hi = PathState {
-        p: b.p,
-        u: b.u.clone(),
-        index: b.index,
-    };
+    // A single crossing on the scan bracket: Brent on tau directly when tau changes sign there.
+    // tau (a Rayleigh quotient in strain form) stays accurate for very slender beams, where the
+    // computed inertia of nearly singular states can be corrupted by round-off.
+    if a.index + 1 == b.index {
+        if let Some(p_c) = brent_on_tau(ctx, a, b)? {
+            found.extend(points_at(ctx, a, b, p_c, 1, true)?);
+            return Ok(());
+        }
+    }
+    let mut lo = copy(a);
     while lo.index < b.index && found.len() < count {
         // Narrow [lo, hi] by bisection on the index until it holds exactly one crossing and is
         // short enough for the test function to be monotone, or until it collapses (a
         // multiple eigenvalue crossing at one load).
-        let mut hi_k = PathState {
-            p: hi.p,
-            u: hi.u.clone(),
-            index: hi.index,
-        };
+        let mut hi = copy(b);
         for _ in 0..200 {
-            let width = hi_k.p - lo.p;
-            let single = hi_k.index == lo.index + 1;
-            if (single && width <= 1e-3 * hi_k.p.abs()) || width <= rtol * hi_k.p.abs() {
+            let width = hi.p - lo.p;
+            let single = hi.index == lo.index + 1;
+            if (single && width <= 1e-3 * hi.p.abs()) || width <= rtol * hi.p.abs() {
                 break;
             }
-            let pm = 0.5 * (lo.p + hi_k.p);
+            let pm = 0.5 * (lo.p + hi.p);
             let mut m = ctx
-                .state(&lo, &hi_k, pm)
+                .state(&lo, &hi, pm)
                 .map_err(|source| CriticalError::Solve {
                     p: pm,
                     source,
@@ -351,93 +354,137 @@ fn locate(
                 })?;
             m.index = ctx.index(&m.u, pm)?;
             if m.index > lo.index {
-                hi_k = m;
+                hi = m;
             } else {
                 lo = m;
             }
         }
-        let multiplicity = hi_k.index - lo.index;
-        // Brent on tau(p) = signed eigenvalue nearest zero.
-        let failure: RefCell<Option<CriticalError>> = RefCell::new(None);
-        let tau = |p: f64| -> f64 {
-            match ctx.state(&lo, &hi_k, p) {
-                Ok(s) => match Linearisation::at(ctx.d, &s.u, p) {
-                    Ok(lin) => match lin.eigenpairs_near_zero(1, 1e-13, None) {
-                        Ok(e) if !e.is_empty() => e[0].value,
-                        _ => f64::NAN,
-                    },
-                    Err(source) => {
-                        *failure.borrow_mut() = Some(CriticalError::Linearisation { p, source });
-                        f64::NAN
-                    }
-                },
-                Err(source) => {
-                    *failure.borrow_mut() = Some(CriticalError::Solve {
-                        p,
-                        source,
-                        found: Vec::new(),
-                    });
-                    f64::NAN
-                }
-            }
-        };
+        let multiplicity = hi.index - lo.index;
         let (p_c, localised) = if multiplicity == 1 {
-            match softbeam_model::roots::brent(
-                "critical load",
-                &tau,
-                lo.p,
-                hi_k.p,
-                0.1 * rtol * hi_k.p.abs(),
-            ) {
-                Ok(p) => (p, true),
-                Err(_) => {
-                    // tau did not bracket (e.g. another eigenvalue nearer zero): fall back to
-                    // bisection on the index down to rtol.
-                    let p = bisect_index(ctx, &mut lo, &mut hi_k, rtol, found)?;
-                    (p, (hi_k.p - lo.p) <= 2.0 * rtol * hi_k.p.abs())
+            match brent_on_tau(ctx, &lo, &hi)? {
+                Some(p) => (p, true),
+                None => {
+                    // tau did not bracket (another eigenvalue nearer zero): bisection on the
+                    // index down to rtol.
+                    let p = bisect_index(ctx, &mut lo, &mut hi, rtol, found)?;
+                    (p, (hi.p - lo.p) <= 2.0 * rtol * hi.p.abs())
                 }
             }
         } else {
-            (0.5 * (lo.p + hi_k.p), true)
+            (0.5 * (lo.p + hi.p), true)
         };
-        if let Some(e) = failure.into_inner() {
-            if let CriticalError::Linearisation { .. } = e {
-                return Err(e);
-            }
+        found.extend(points_at(ctx, &lo, &hi, p_c, multiplicity, localised)?);
+        lo = hi;
+    }
+    Ok(())
+}
+
+/// The test function: the eigenvalue of `K(u(p), p)` nearest zero, evaluated as the strain-form
+/// Rayleigh quotient of its eigenvector (see `Discretisation::second_variation`).
+fn tau(ctx: &Ctx<'_>, lo: &PathState, hi: &PathState, p: f64) -> Result<f64, CriticalError> {
+    let s = ctx
+        .state(lo, hi, p)
+        .map_err(|source| CriticalError::Solve {
+            p,
+            source,
+            found: Vec::new(),
+        })?;
+    let lin = Linearisation::at(ctx.d, &s.u, p)
+        .map_err(|source| CriticalError::Linearisation { p, source })?;
+    let e = lin
+        .eigenpairs_near_zero(1, 1e-13, None)
+        .map_err(|e| CriticalError::Linearisation {
+            p,
+            source: LinearisationError::Singular(e),
+        })?;
+    let v = e
+        .first()
+        .map(|e| &e.vector)
+        .ok_or(CriticalError::Linearisation {
+            p,
+            source: LinearisationError::Singular(softbeam_incremental::linsolve::SingularTangent {
+                n: ctx.d.ndof(),
+                reason: "no eigenpair".into(),
+            }),
+        })?;
+    ctx.d
+        .second_variation(&s.u, p, v)
+        .map_err(|e| CriticalError::Linearisation {
+            p,
+            source: LinearisationError::LawLimit(e),
+        })
+}
+
+/// Brent's method (argmin) on `tau` over `[lo, hi]`; `None` when `tau` does not change sign.
+fn brent_on_tau(
+    ctx: &Ctx<'_>,
+    lo: &PathState,
+    hi: &PathState,
+) -> Result<Option<f64>, CriticalError> {
+    let (ta, tb) = (tau(ctx, lo, hi, lo.p)?, tau(ctx, lo, hi, hi.p)?);
+    if !(ta > 0.0 && tb < 0.0) {
+        return Ok(None);
+    }
+    let failure: RefCell<Option<CriticalError>> = RefCell::new(None);
+    let f = |p: f64| match tau(ctx, lo, hi, p) {
+        Ok(t) => t,
+        Err(e) => {
+            *failure.borrow_mut() = Some(e);
+            f64::NAN
         }
-        let s = ctx
-            .state(&lo, &hi_k, p_c)
-            .map_err(|source| CriticalError::Solve {
-                p: p_c,
-                source,
-                found: found.clone(),
-            })?;
-        let lin = Linearisation::at(ctx.d, &s.u, p_c)
-            .map_err(|source| CriticalError::Linearisation { p: p_c, source })?;
-        let modes = lin
-            .eigenpairs_near_zero(multiplicity, 1e-12, None)
-            .map_err(|e| CriticalError::Linearisation {
-                p: p_c,
-                source: LinearisationError::Singular(e),
-            })?;
-        let f = ctx.d.load_derivative(&s.u);
-        let fnorm = norm2(&f).max(1e-300);
-        let strains = ctx.d.strains(&s.u);
-        let stretch_min = strains
-            .iter()
-            .map(|(_, e)| e.a())
-            .fold(f64::INFINITY, f64::min);
-        let stretch_mid = strains
-            .iter()
-            .min_by(|x, y| {
-                (x.0 - 0.5)
-                    .abs()
-                    .partial_cmp(&(y.0 - 0.5).abs())
-                    .unwrap_or(std::cmp::Ordering::Equal)
-            })
-            .map(|(_, e)| e.a())
-            .unwrap_or(f64::NAN);
-        for (k, m) in modes.iter().enumerate() {
+    };
+    let tol = 0.1 * ctx.opts.rtol * hi.p.abs();
+    let r = softbeam_model::roots::brent("critical load", &f, lo.p, hi.p, tol);
+    if let Some(e) = failure.into_inner() {
+        return Err(e);
+    }
+    Ok(r.ok())
+}
+
+/// The critical point(s) at `p_c` (state, modes, classification, stretches).
+fn points_at(
+    ctx: &Ctx<'_>,
+    lo: &PathState,
+    hi: &PathState,
+    p_c: f64,
+    multiplicity: usize,
+    localised: bool,
+) -> Result<Vec<CriticalPoint>, CriticalError> {
+    let s = ctx
+        .state(lo, hi, p_c)
+        .map_err(|source| CriticalError::Solve {
+            p: p_c,
+            source,
+            found: Vec::new(),
+        })?;
+    let lin = Linearisation::at(ctx.d, &s.u, p_c)
+        .map_err(|source| CriticalError::Linearisation { p: p_c, source })?;
+    let modes = lin
+        .eigenpairs_near_zero(multiplicity, 1e-12, None)
+        .map_err(|e| CriticalError::Linearisation {
+            p: p_c,
+            source: LinearisationError::Singular(e),
+        })?;
+    let f = ctx.d.load_derivative(&s.u);
+    let fnorm = norm2(&f).max(1e-300);
+    let strains = ctx.d.strains(&s.u);
+    let stretch_min = strains
+        .iter()
+        .map(|(_, e)| e.a())
+        .fold(f64::INFINITY, f64::min);
+    let mid = strains.iter().min_by(|x, y| {
+        (x.0 - 0.5)
+            .abs()
+            .partial_cmp(&(y.0 - 0.5).abs())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let (stretch_mid, strain_mid) = mid
+        .map(|(_, e)| (e.a(), -e.ext))
+        .unwrap_or((f64::NAN, f64::NAN));
+    Ok(modes
+        .iter()
+        .enumerate()
+        .map(|(k, m)| {
             let align = m
                 .vector
                 .iter()
@@ -446,7 +493,7 @@ fn locate(
                 .sum::<f64>()
                 .abs()
                 / (norm2(&m.vector).max(1e-300) * fnorm);
-            found.push(CriticalPoint {
+            CriticalPoint {
                 order: lo.index + k + 1,
                 p: p_c,
                 kind: if align < 1e-6 {
@@ -454,28 +501,17 @@ fn locate(
                 } else {
                     CriticalKind::LimitPoint
                 },
-                bracket: (lo.p, hi_k.p),
+                bracket: (lo.p, hi.p),
                 localised,
                 load_alignment: align,
                 stretch_mid,
+                strain_mid,
                 stretch_min,
                 state: s.u.clone(),
                 mode: m.vector.clone(),
-            });
-        }
-        // Continue with the rest of the original bracket.
-        lo = hi_k;
-        if lo.index >= b.index {
-            break;
-        }
-        hi = PathState {
-            p: b.p,
-            u: b.u.clone(),
-            index: b.index,
-        };
-        let _ = norm_inf(&hi.u);
-    }
-    Ok(())
+            }
+        })
+        .collect())
 }
 
 fn bisect_index(

@@ -131,14 +131,38 @@ fn short_and_very_slender_beams_keep_their_accuracy() {
             "{law} {bc} s={s}: {got} vs {exact}"
         );
     }
-    // Shearable elements at L/H = 1e5: the shear constraint (GA L^2 / EI = 3 s^2 = 3e10) costs
-    // ~eps * 3 s^2 * N of relative accuracy (measured 8e-5 with 16 cubic elements); 1e-3 bounds
-    // it here and documents the limitation.
-    let exact = closed_form(LawKind::Timoshenko, ColumnSupports::Pinned, 1e5, 1)
-        .unwrap()
-        .load;
-    let got = discrete(LawKind::Timoshenko, ColumnSupports::Pinned, 1e5, 16, 3, 1)[0];
-    assert!((got / exact - 1.0).abs() < 1e-3, "{got} vs {exact}");
+    // Shearable elements at L/H = 1e5: the assembled tangent is dominated by the shear
+    // stiffness (GA L^2 / EI = 3 s^2 = 3e10), so inertia and eigenvalues of K lose accuracy;
+    // the test function is evaluated as a strain-form Rayleigh quotient, which keeps it:
+    // measured 8.7e-9 with 16 cubic elements (2.4e-7 with 64, where the eigenvector from the
+    // assembled K degrades). Critical strain 1 - a to the same relative accuracy.
+    for law in [LawKind::Timoshenko, LawKind::Linear] {
+        let exact = closed_form(law, ColumnSupports::Pinned, 1e5, 1).unwrap();
+        let sc = Scene::column(
+            law,
+            1e5,
+            ColumnSupports::Pinned,
+            Resolution {
+                elements: 16,
+                order: 3,
+            },
+        );
+        let d = Discretisation::new(&sc).unwrap();
+        let c = &critical_points(&d, 1, &CriticalOptions::default())
+            .unwrap()
+            .points[0];
+        assert!(
+            (c.p / exact.load - 1.0).abs() < 2e-8,
+            "{law}: {} vs {}",
+            c.p,
+            exact.load
+        );
+        assert!(
+            (c.strain_mid / exact.strain - 1.0).abs() < 2e-8,
+            "{law}: strain {}",
+            c.strain_mid
+        );
+    }
 }
 
 #[test]

@@ -620,6 +620,49 @@ impl Discretisation {
         })
     }
 
+    /// The second variation `x^T K(u, p) x` summed in strain form,
+    /// `sum_gp w [dE^T C dE + sum_i f_i dq^T H_i dq]` with `dq = B x`, `dE = J dq` (plus the
+    /// nonlinear end-couple terms). Unlike a product with the assembled `K`, this never forms
+    /// the large shear and membrane stiffnesses times nearly cancelling displacement
+    /// differences, so it keeps its relative accuracy for very slender beams.
+    pub fn second_variation(&self, u: &[f64], p: f64, x: &[f64]) -> Result<f64, EvalError> {
+        let mut total = 0.0;
+        for (ie, el) in self.elements.iter().enumerate() {
+            let d = Self::gather(el, u);
+            let dx = Self::gather(el, x);
+            for (w, xg, b) in &el.points {
+                let q4 = b * &d;
+                let q = Vector4::new(q4[0], q4[1], q4[2], q4[3]);
+                let dq4 = b * &dx;
+                let dq = Vector4::new(dq4[0], dq4[1], dq4[2], dq4[3]);
+                let sp = self.strain_point(&q);
+                self.law.check(&sp.strain).map_err(|limit| EvalError {
+                    element: ie,
+                    x: *xg,
+                    limit,
+                })?;
+                let f = self.law.forces(&sp.strain);
+                let c = self.law.tangent(&sp.strain);
+                let de = sp.jac * dq;
+                let geo = f.n * (dq.transpose() * sp.hess[0] * dq)[0]
+                    + f.s * (dq.transpose() * sp.hess[1] * dq)[0]
+                    + f.m * (dq.transpose() * sp.hess[2] * dq)[0];
+                total += w * ((de.transpose() * c * de)[0] + geo);
+            }
+        }
+        for (set, scale) in [(&self.fixed, 1.0), (&self.scaled, p)] {
+            for (maps, c) in &set.moments {
+                let (_, _, hess) = end_angle(maps, u);
+                let val = |m: &Vec<(usize, f64)>| m.iter().map(|&(g, cg)| cg * x[g]).sum::<f64>();
+                let (a, b) = (val(&maps[0]), val(&maps[1]));
+                total -= scale
+                    * c
+                    * (hess[0][0] * a * a + 2.0 * hess[0][1] * a * b + hess[1][1] * b * b);
+            }
+        }
+        Ok(total)
+    }
+
     /// Strains at every Gauss point: `(X / L, strain)`.
     pub fn strains(&self, u: &[f64]) -> Vec<(f64, Strain)> {
         let mut out = Vec::new();

@@ -316,3 +316,45 @@ fn zero_strain_reference_is_an_equilibrium_at_zero_load() {
     .unwrap();
     assert_eq!(sol.iterations, 0);
 }
+
+#[test]
+fn second_variation_equals_the_tangent_quadratic_form() {
+    // x^T K x from the assembled (FD-checked) tangent and from the strain-form sum agree to
+    // round-off at O(1) states (1e-12 relative).
+    for law in [LawKind::Timoshenko, LawKind::EulerBernoulli] {
+        let d = Discretisation::new(&scene(
+            law,
+            Support::Clamped,
+            Support::Free,
+            all_loads(),
+            4,
+            2,
+        ))
+        .unwrap();
+        let u = wavy(d.ndof(), 0.01);
+        let x = wavy(d.ndof(), 1.0)
+            .iter()
+            .rev()
+            .cloned()
+            .collect::<Vec<_>>();
+        let k = d
+            .evaluate(
+                &u,
+                0.7,
+                crate::Need {
+                    residual: false,
+                    tangent: true,
+                },
+            )
+            .unwrap()
+            .tangent
+            .unwrap();
+        let kx = k.mul_vec(&x);
+        let q: f64 = x.iter().zip(&kx).map(|(a, b)| a * b).sum();
+        let s = d.second_variation(&u, 0.7, &x).unwrap();
+        assert!(
+            (q - s).abs() < 1e-12 * q.abs().max(k.max_abs()),
+            "{law}: {q} vs {s}"
+        );
+    }
+}
