@@ -1,1 +1,64 @@
-fn main() {}
+//! Continuation throughput: points per second and Newton iterations per point on the pinned
+//! column's post-buckling path (paper's Timoshenko law, L/H = 20, quadratic elements), from the
+//! critical state onto mode 1, 10 PALC steps per run, N = 50, 200, 1000, 5000 elements.
+//!
+//! `cargo bench -p softbeam-bifurcation --bench continuation -- --warm-up-time 1 --measurement-time 3`
+//! Criterion's throughput line is in points per second ("elem/s"); the Newton iterations per
+//! point are printed once per N before measuring.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use softbeam_bifurcation::continuation::{
+    fundamental_critical_state, switch_from_critical, ContinuationOptions,
+};
+use softbeam_incremental::{ColumnSupports, Discretisation, Resolution, Scene};
+use softbeam_model::LawKind;
+use std::hint::black_box;
+
+const STEPS: usize = 10;
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("pinned_column_post_buckling");
+    g.sample_size(10);
+    for n in [50usize, 200, 1000, 5000] {
+        let scene = Scene::column(
+            LawKind::Timoshenko,
+            20.0,
+            ColumnSupports::Pinned,
+            Resolution {
+                elements: n,
+                order: 2,
+            },
+        );
+        let disc = Discretisation::new(&scene).expect("valid scene");
+        let crit = fundamental_critical_state(&disc, 1).expect("critical state");
+        let opts = ContinuationOptions {
+            ds0: 0.02,
+            ds_max: 0.1,
+            max_points: STEPS + 1,
+            ..Default::default()
+        };
+        let run = || {
+            switch_from_critical(&disc, &crit, 1.0, opts.clone())
+                .expect("switch")
+                .run()
+        };
+        let br = run();
+        let its: usize = br.points.iter().skip(1).map(|p| p.newton_iterations).sum();
+        println!(
+            "N = {n}: {} unknowns, {} points, {:.2} Newton iterations per point, {} factorisations, stop: {}",
+            disc.ndof(),
+            br.points.len() - 1,
+            its as f64 / (br.points.len() - 1) as f64,
+            br.stats.factorisations,
+            br.stop
+        );
+        g.throughput(Throughput::Elements(STEPS as u64));
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| black_box(run()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -122,8 +122,8 @@ fn tension_grows_and_deflection_is_sublinear() {
                 let from = br
                     .points
                     .iter()
-                    .filter(|pt| load_ei(&d, pt.p) <= m)
-                    .last()
+                    .rev()
+                    .find(|pt| load_ei(&d, pt.p) <= m)
                     .unwrap();
                 let mut st = Stats::default();
                 let eq = solve(&d, &from.u, m * p_ref, &NewtonOptions::default(), &mut st).unwrap();
