@@ -94,6 +94,35 @@ pub fn parse_mode(s: &str) -> Result<u32, String> {
     }
 }
 
+/// Parses `--elements`: an integer in `1..=1000000`.
+pub fn parse_elements(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (1..=softbeam_incremental::scene::MAX_ELEMENTS).contains(&n) => Ok(n),
+        _ => Err(format!("`{s}`: elements must be an integer in 1..=1000000")),
+    }
+}
+
+/// Parses `--order`: an integer in `1..=4`.
+pub fn parse_order(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (1..=4).contains(&n) => Ok(n),
+        _ => Err(format!("`{s}`: order must be 1, 2, 3 or 4")),
+    }
+}
+
+/// Parses `--shard K/N`: `1 <= K <= N`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("`{s}`: expected K/N with integers 1 <= K <= N (e.g. 2/8)");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let k: usize = k.trim().parse().map_err(|_| bad())?;
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    if k >= 1 && k <= n {
+        Ok((k, n))
+    } else {
+        Err(bad())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -115,5 +144,13 @@ mod tests {
         assert!(parse_mode("0").is_err());
         assert!(parse_mode("1.5").is_err());
         assert_eq!(parse_mode("3"), Ok(3));
+        assert_eq!(parse_shard("2/8"), Ok((2, 8)));
+        for bad in ["0/2", "3/2", "1", "a/b"] {
+            assert!(parse_shard(bad).is_err(), "{bad}");
+        }
+        assert!(parse_elements("0").is_err());
+        assert!(parse_elements("1000001").is_err());
+        assert_eq!(parse_order("3"), Ok(3));
+        assert!(parse_order("5").is_err());
     }
 }

@@ -1,38 +1,66 @@
-//! `softbeam`: critical loads of the finite-strain beam family and the exact slab.
+//! `softbeam`: critical loads, paths, sweeps and plots of the finite-strain beam family.
 //!
-//! Exit codes: 0 success, 2 bad input (clap's usage errors included), 1 output failure.
+//! Exit codes: 0 success, 2 bad input (clap's usage errors included), 1 runtime failures.
 
-mod args;
-mod output;
-mod range;
+mod commands;
 
-use args::{Model, ModelList};
 use clap::{Parser, Subcommand, ValueEnum};
-use rayon::prelude::*;
+use softbeam_cli::args::{self, Model, ModelList};
+use softbeam_cli::range;
 use softbeam_model::Support;
-use std::io::Write;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Critical loads of the shearable, thickness-stretchable finite-strain beam (He, Lou, Dong et
-/// al., Meccanica 2018), its family of laws and the exact neo-Hookean slab. Nondimensional:
-/// loads P / (mu B H), slenderness L / H.
+/// Critical loads, equilibrium paths and parameter sweeps of the shearable,
+/// thickness-stretchable finite-strain beam (He, Lou, Dong et al., Meccanica 2018), its family
+/// of laws and the exact neo-Hookean slab. Nondimensional: loads P / (mu B H), slenderness L / H.
 #[derive(Debug, Parser)]
-#[command(name = "softbeam", version, arg_required_else_help = true)]
+#[command(
+    name = "softbeam",
+    version,
+    arg_required_else_help = true,
+    after_help = "Examples:\n  softbeam critical --model timoshenko --bc pinned --slenderness 5\n  softbeam run examples/pinned-critical.toml\n  softbeam trace examples/cantilever-tip-load.toml --format csv --plot cantilever.svg\n  softbeam sweep --default --vary beam.law=eb,timoshenko --vary beam.slenderness=2:100:50:log --out sweep.csv --plot sweep.svg\n\nExit codes: 0 ok, 1 runtime failure, 2 bad input (the message names the option or scene key)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum Format {
+/// Output format of `critical` and `run`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Human-readable.
     Table,
+    /// JSON.
     Json,
+    /// CSV.
     Csv,
+}
+
+/// Output format of `trace` and scene sweeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RowFormat {
+    /// CSV with a header.
+    Csv,
+    /// One JSON object per line.
+    Jsonl,
+}
+
+/// How `critical` computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CriticalMethod {
+    /// Closed form (spec Sec. 8) or exact slab.
+    Analytic,
+    /// Discretised column (`--elements`, `--order`).
+    Discrete,
 }
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Critical stretch and load of one model.
+    /// Critical stretch and load of one model (closed form, or the discretised column).
+    #[command(
+        after_help = "Examples:\n  softbeam critical --model timoshenko --bc pinned --slenderness 5\n  softbeam critical --model eb --bc clamped --slenderness 10 --mode 2 --format json\n  softbeam critical --model timoshenko --bc cantilever --slenderness 5 --method discrete --elements 32 --order 3"
+    )]
     Critical {
         /// euler | eb | timoshenko | timoshenko-exact | linear | linear-unshearable | slab
         #[arg(long, value_parser = args::parse_model)]
@@ -46,81 +74,174 @@ enum Command {
         /// Mode number n >= 1 (clamped: odd = symmetric, even = antisymmetric)
         #[arg(long, default_value = "1", allow_hyphen_values = true, value_parser = args::parse_mode)]
         mode: u32,
+        /// analytic (closed form; the slab is analytic only) | discrete
+        #[arg(long, value_enum, default_value = "analytic")]
+        method: CriticalMethod,
+        /// Elements of the discrete column, 1..=1000000 (default 64; --method discrete only)
+        #[arg(long, allow_hyphen_values = true, value_parser = args::parse_elements)]
+        elements: Option<usize>,
+        /// Lagrange degree of shearable laws, 1..=4 (default 2; --method discrete only)
+        #[arg(long, allow_hyphen_values = true, value_parser = args::parse_order)]
+        order: Option<usize>,
         /// Output format
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
     },
-    /// One CSV row per (model, slenderness).
+    /// Runs the analysis a scene file asks for (critical, path or post-buckling).
+    #[command(
+        after_help = "Examples:\n  softbeam run examples/pinned-critical.toml\n  softbeam run examples/self-weight-critical.toml --format json\n  softbeam run examples/pinned-post-buckling.toml --format csv --plot post.svg\n\nA critical scene of a closed-form case (straight column, one axial end force at X = L,\npinned + sliding, clamped + sliding-clamp or clamped + free) uses the closed form\n(method = \"analytic\"); everything else is discretised."
+    )]
+    Run {
+        /// The scene (TOML)
+        scene: PathBuf,
+        /// Output format
+        #[arg(long, value_enum, default_value = "table")]
+        format: Format,
+        /// Also draw the result to this SVG file
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// One record per point of a path or post-buckling scene.
+    #[command(
+        after_help = "Examples:\n  softbeam trace examples/cantilever-tip-load.toml\n  softbeam trace examples/pinned-post-buckling.toml --format csv --out post.csv --plot post.svg\n\nRecords: step, load (p), load_ei (F L^2/EI or q L^3/EI), tip_x, tip_y (end displacement / L\nat X = L), tip_rotation (rad), mid_deflection (v(L/2)/L), end_shortening ((u(0) - u(L))/L),\nstable, special (null | fold | branch_point | limit)."
+    )]
+    Trace {
+        /// The scene (TOML), analysis.kind = "path" or "post-buckling"
+        scene: PathBuf,
+        /// Output format
+        #[arg(long, value_enum, default_value = "jsonl")]
+        format: RowFormat,
+        /// Output file (default: standard output)
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also draw load vs displacement and the deformed shapes to this SVG file
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Sweep a scene over any of its keys, or the closed-form models over L/H.
+    #[command(
+        after_help = "Examples:\n  softbeam sweep examples/pinned-critical.toml --vary beam.law=eb,timoshenko,linear --vary beam.slenderness=2:100:50:log --out sweep.csv --plot sweep.svg\n  softbeam sweep --default --vary beam.slenderness=2:100:10000:log --out big.csv\n  softbeam sweep examples/pinned-post-buckling.toml --vary beam.slenderness=5:20:4 --format jsonl --out post.jsonl --shard 1/2\n  softbeam sweep --model euler,eb,timoshenko,linear,slab --bc pinned --slenderness 2:100:50:log --out sweep.csv\n\nVALUES: a list a,b,c | START:STOP:COUNT | START:STOP:COUNT:log; the cartesian product of all\n--vary options, first one slowest. Keys are dotted scene paths (beam.law, resolution.elements,\nload.0.scale, ...). Rows are written as they complete, in order; --resume skips rows already in\n--out; --shard K/N keeps the points with index % N == K - 1. A failed point is a row with its\nerror. The built-in default scene (--default, or no SCENE and no --model) is\nexamples/pinned-critical.toml."
+    )]
     Sweep {
-        /// Comma-separated models, e.g. timoshenko,slab
-        #[arg(long, value_parser = args::parse_models)]
-        model: ModelList,
-        /// pinned | clamped | cantilever
-        #[arg(long, value_parser = args::parse_support)]
-        bc: Support,
-        /// LIST (5,10,20) | START:STOP:COUNT | START:STOP:COUNT:log
-        #[arg(long, allow_hyphen_values = true, value_parser = range::parse_slenderness_spec)]
-        slenderness: range::Slenderness,
-        /// Mode number n >= 1
+        /// The scene (TOML); omit for the built-in default scene or the --model form
+        scene: Option<PathBuf>,
+        /// Use the built-in default scene (the pinned-pinned column's critical load)
+        #[arg(long = "default", conflicts_with = "scene")]
+        default_scene: bool,
+        /// KEY=VALUES, repeatable
+        #[arg(long, value_parser = range::parse_vary)]
+        vary: Vec<range::Vary>,
+        /// Scene sweeps: csv | jsonl (the --model form writes CSV)
+        #[arg(long, value_enum, default_value = "csv")]
+        format: RowFormat,
+        /// Output file (default: standard output)
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Skip the points already in --out and append the rest
+        #[arg(long, requires = "out")]
+        resume: bool,
+        /// K/N: run the K-th of N disjoint slices (1 <= K <= N)
+        #[arg(long, value_parser = args::parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Also draw the results to this SVG file (critical load vs the first numeric key)
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Closed-form form: comma-separated models, e.g. timoshenko,slab
+        #[arg(long, value_parser = args::parse_models, conflicts_with_all = ["scene", "default_scene", "vary"])]
+        model: Option<ModelList>,
+        /// Closed-form form: pinned | clamped | cantilever
+        #[arg(long, value_parser = args::parse_support, requires = "model")]
+        bc: Option<Support>,
+        /// Closed-form form: LIST (5,10,20) | START:STOP:COUNT | START:STOP:COUNT:log
+        #[arg(long, allow_hyphen_values = true, value_parser = range::parse_slenderness_spec, requires = "model")]
+        slenderness: Option<range::Slenderness>,
+        /// Closed-form form: mode number n >= 1
         #[arg(long, default_value = "1", allow_hyphen_values = true, value_parser = args::parse_mode)]
         mode: u32,
-        /// Output CSV file (default: standard output)
-        #[arg(long)]
-        out: Option<std::path::PathBuf>,
     },
 }
 
-fn run(cli: Cli) -> Result<(), (u8, String)> {
-    let io = |e: &dyn std::fmt::Display| (1u8, format!("error: writing output: {e}"));
+fn dispatch(cli: Cli) -> Result<(), (u8, String)> {
     match cli.command {
         Command::Critical {
             model,
             bc,
             slenderness,
             mode,
+            method,
+            elements,
+            order,
             format,
-        } => {
-            let r = output::evaluate(model, bc, slenderness, mode);
-            let stdout = std::io::stdout();
-            match format {
-                Format::Table => write!(stdout.lock(), "{}", output::table(&r)).map_err(|e| io(&e)),
-                Format::Json => {
-                    let s = serde_json::to_string_pretty(&r).map_err(|e| io(&e))?;
-                    writeln!(stdout.lock(), "{s}").map_err(|e| io(&e))
-                }
-                Format::Csv => output::write_csv(stdout.lock(), &[r]).map_err(|e| io(&e)),
-            }
-        }
-        Command::Sweep {
+        } => commands::critical(
             model,
             bc,
             slenderness,
             mode,
+            method,
+            elements,
+            order,
+            format,
+        ),
+        Command::Run {
+            scene,
+            format,
+            plot,
+        } => commands::run(&scene, format, plot.as_deref()),
+        Command::Trace {
+            scene,
+            format,
             out,
-        } => {
-            let points: Vec<(Model, f64)> = model
-                .0
-                .iter()
-                .flat_map(|&m| slenderness.0.iter().map(move |&s| (m, s)))
-                .collect();
-            // Parallel over points; collect() keeps the input order.
-            let records: Vec<output::Record> = points
-                .par_iter()
-                .map(|&(m, s)| output::evaluate(m, bc, s, mode))
-                .collect();
-            match out {
-                Some(path) => {
-                    let f = std::fs::File::create(&path).map_err(|e| {
-                        (
-                            2u8,
-                            format!("error: --out: cannot create `{}`: {e}", path.display()),
-                        )
-                    })?;
-                    output::write_csv(std::io::BufWriter::new(f), &records).map_err(|e| io(&e))
+            plot,
+        } => commands::trace(&scene, format, out.as_deref(), plot.as_deref()),
+        Command::Sweep {
+            scene,
+            default_scene,
+            vary,
+            format,
+            out,
+            resume,
+            shard,
+            plot,
+            model,
+            bc,
+            slenderness,
+            mode,
+        } => match model {
+            Some(models) => {
+                let bc = bc.ok_or((2, "error: --bc is required with --model".to_string()))?;
+                let s = slenderness.ok_or((
+                    2,
+                    "error: --slenderness is required with --model".to_string(),
+                ))?;
+                if resume || shard.is_some() {
+                    return Err((
+                        2,
+                        "error: --resume and --shard apply to scene sweeps (--vary), not to --model"
+                            .into(),
+                    ));
                 }
-                None => output::write_csv(std::io::stdout().lock(), &records).map_err(|e| io(&e)),
+                commands::sweep_closed(&models, bc, &s, mode, out.as_deref(), plot.as_deref())
             }
-        }
+            None => {
+                if bc.is_some() || slenderness.is_some() {
+                    return Err((
+                        2,
+                        "error: --bc and --slenderness belong to the --model form; in a scene sweep use --vary supports.right=... or --vary beam.slenderness=..."
+                            .into(),
+                    ));
+                }
+                let _ = default_scene;
+                commands::sweep_scene(commands::SweepArgs {
+                    scene: scene.as_deref(),
+                    vary: &vary,
+                    format,
+                    out: out.as_deref(),
+                    resume,
+                    shard: shard.unwrap_or((1, 1)),
+                    plot: plot.as_deref(),
+                })
+            }
+        },
     }
 }
 
@@ -134,7 +255,7 @@ fn main() -> ExitCode {
             return ExitCode::from(u8::try_from(code).unwrap_or(2));
         }
     };
-    match run(cli) {
+    match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err((code, msg)) => {
             eprintln!("{msg}");

@@ -2,9 +2,11 @@
 
 use crate::args::Model;
 use serde::Serialize;
+use softbeam_bifurcation::critical::{critical_points, CriticalError, CriticalOptions};
+use softbeam_incremental::{Discretisation, Resolution, Scene};
 use softbeam_model::analytic::{closed_form, Critical, NoCritical};
 use softbeam_model::slab::slab_critical;
-use softbeam_model::Support;
+use softbeam_model::{LawKind, Support};
 use std::io::Write;
 
 /// One critical-point result, as printed (`None` -> JSON null / empty CSV field; never NaN).
@@ -28,6 +30,40 @@ pub struct Record {
     pub error_vs_slab: Option<f64>,
     /// `ok`, or why there is no critical point.
     pub outcome: String,
+    /// `analytic` or `discrete`.
+    pub method: &'static str,
+    /// Number of elements (`None` for the closed form).
+    pub elements: Option<usize>,
+}
+
+/// The closed-form sweep's row (the columns of `softbeam sweep --model ...`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepRecord<'a> {
+    model: &'a str,
+    bc: &'a str,
+    mode: u32,
+    slenderness: f64,
+    critical_stretch: Option<f64>,
+    critical_load: Option<f64>,
+    critical_strain: Option<f64>,
+    error_vs_slab: Option<f64>,
+    outcome: &'a str,
+}
+
+impl<'a> From<&'a Record> for SweepRecord<'a> {
+    fn from(r: &'a Record) -> Self {
+        Self {
+            model: &r.model,
+            bc: &r.bc,
+            mode: r.mode,
+            slenderness: r.slenderness,
+            critical_stretch: r.critical_stretch,
+            critical_load: r.critical_load,
+            critical_strain: r.critical_strain,
+            error_vs_slab: r.error_vs_slab,
+            outcome: &r.outcome,
+        }
+    }
 }
 
 /// Evaluates one (model, support, slenderness, mode) point with the library.
@@ -62,7 +98,78 @@ pub fn evaluate(model: Model, bc: Support, slenderness: f64, mode: u32) -> Recor
         critical_strain: strain,
         error_vs_slab: error_vs_slab.and_then(finite),
         outcome,
+        method: "analytic",
+        elements: None,
     }
+}
+
+/// Evaluates one point by the discretised column (`Scene::column` + `critical_points`): the
+/// `mode`-th critical load of the fundamental path. `Err` is bad input (the option named).
+pub fn evaluate_discrete(
+    model: Model,
+    bc: Support,
+    slenderness: f64,
+    mode: u32,
+    resolution: Resolution,
+) -> Result<Record, String> {
+    let kind = match model {
+        Model::Slab => {
+            return Err("--method: the exact slab is analytic only (use --method analytic)".into())
+        }
+        Model::Law(LawKind::Euler) => {
+            return Err(
+                "--model: the inextensible euler law has closed forms only; for \
+                        --method discrete use linear-unshearable (EA = 4 mu B H)"
+                    .into(),
+            )
+        }
+        Model::Law(k) => k,
+    };
+    let scene = Scene::column(kind, slenderness, bc, resolution);
+    let d = Discretisation::new(&scene).map_err(|e| format!("--elements/--order: {e}"))?;
+    let found = match critical_points(&d, mode as usize, &CriticalOptions::default()) {
+        Ok(r) => Ok(r.points),
+        Err(CriticalError::NotFound { found, .. }) => {
+            Err((found.len(), "no critical point found".to_string()))
+        }
+        Err(e) => Err((0, e.to_string())),
+    };
+    let finite = |x: f64| x.is_finite().then_some(x);
+    let (stretch, load, outcome) = match found {
+        Ok(pts) => match pts.get(mode as usize - 1) {
+            Some(c) => (finite(c.stretch_mid), finite(c.p), "ok".to_string()),
+            None => (
+                None,
+                None,
+                format!("no critical point of mode {mode} found"),
+            ),
+        },
+        Err((n, msg)) => {
+            let why = match closed_form(kind, bc, slenderness, mode) {
+                Err(e) => e.to_string(),
+                Ok(_) => format!("{msg} ({n} of {mode} modes)"),
+            };
+            (None, None, why)
+        }
+    };
+    let error_vs_slab = load.and_then(|p| {
+        slab_critical(bc, slenderness, mode)
+            .ok()
+            .and_then(|s| finite(p / s.load - 1.0))
+    });
+    Ok(Record {
+        model: model.to_string(),
+        bc: bc.to_string(),
+        mode,
+        slenderness,
+        critical_stretch: stretch,
+        critical_load: load,
+        critical_strain: stretch.map(|a| 1.0 - a),
+        error_vs_slab,
+        outcome,
+        method: "discrete",
+        elements: Some(resolution.elements),
+    })
 }
 
 fn opt(x: Option<f64>) -> String {
@@ -87,7 +194,12 @@ pub fn table(r: &Record) -> String {
             .map_or_else(|| "-".to_string(), |v| format!("{v:.10e}")),
         opt(r.critical_load),
         err,
-        r.outcome
+        r.outcome,
+    ) + &format!(
+        "method           {}{}\n",
+        r.method,
+        r.elements
+            .map_or_else(String::new, |n| format!(" ({n} elements)"))
     )
 }
 
@@ -96,6 +208,16 @@ pub fn write_csv<W: Write>(w: W, records: &[Record]) -> Result<(), csv::Error> {
     let mut wr = csv::Writer::from_writer(w);
     for r in records {
         wr.serialize(r)?;
+    }
+    wr.flush()?;
+    Ok(())
+}
+
+/// Writes records with the closed-form sweep's columns.
+pub fn write_sweep_csv<W: Write>(w: W, records: &[Record]) -> Result<(), csv::Error> {
+    let mut wr = csv::Writer::from_writer(w);
+    for r in records {
+        wr.serialize(SweepRecord::from(r))?;
     }
     wr.flush()?;
     Ok(())

@@ -54,25 +54,124 @@ pub fn parse_slenderness_spec(s: &str) -> Result<Slenderness, String> {
             }
             check_slenderness(start).map_err(|e| format!("START: {e}"))?;
             check_slenderness(stop).map_err(|e| format!("STOP: {e}"))?;
-            let v = (0..count)
-                .map(|i| {
-                    if count == 1 {
-                        return start;
-                    }
-                    let f = i as f64 / (count - 1) as f64;
-                    if i == count - 1 {
-                        stop
-                    } else if log {
-                        (start.ln() + f * (stop.ln() - start.ln())).exp()
-                    } else {
-                        start + f * (stop - start)
-                    }
-                })
-                .collect();
-            Ok(Slenderness(v))
+            Ok(Slenderness(spaced(start, stop, count, log)))
         }
         _ => Err("expected a list `5,10,20` or a range START:STOP:COUNT[:log]".into()),
     }
+}
+
+/// Evenly (or log-) spaced values, endpoints included.
+pub fn spaced(start: f64, stop: f64, count: usize, log: bool) -> Vec<f64> {
+    (0..count)
+        .map(|i| {
+            if count == 1 {
+                return start;
+            }
+            let f = i as f64 / (count - 1) as f64;
+            if i == count - 1 {
+                stop
+            } else if log {
+                (start.ln() + f * (stop.ln() - start.ln())).exp()
+            } else {
+                start + f * (stop - start)
+            }
+        })
+        .collect()
+}
+
+/// One `--vary KEY=VALUES`: a dotted scene key and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    /// Dotted key, e.g. `beam.slenderness` or `load.0.scale`.
+    pub key: String,
+    /// The values, as TOML values.
+    pub values: Vec<toml::Value>,
+}
+
+/// Largest number of values of one `--vary`.
+pub const MAX_VALUES: usize = 10_000_000;
+
+fn scalar(s: &str) -> toml::Value {
+    let t = s.trim();
+    if let Ok(i) = t.parse::<i64>() {
+        toml::Value::Integer(i)
+    } else if let Ok(f) = t.parse::<f64>() {
+        toml::Value::Float(f)
+    } else if t == "true" || t == "false" {
+        toml::Value::Boolean(t == "true")
+    } else {
+        toml::Value::String(t.to_string())
+    }
+}
+
+/// Parses `KEY=VALUES`: VALUES a comma-separated list (numbers, `true`/`false` or names),
+/// `START:STOP:COUNT` or `START:STOP:COUNT:log`.
+pub fn parse_vary(s: &str) -> Result<Vary, String> {
+    let (key, vals) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}`: expected KEY=VALUES, e.g. beam.slenderness=2:50:100:log"))?;
+    let key = key.trim().to_string();
+    if key.is_empty() || key.split('.').any(|p| p.trim().is_empty()) {
+        return Err(format!(
+            "`{key}`: expected a dotted scene key such as beam.law"
+        ));
+    }
+    let parts: Vec<&str> = vals.split(':').collect();
+    let values = match parts.len() {
+        1 => {
+            let v: Vec<toml::Value> = vals
+                .split(',')
+                .filter(|p| !p.trim().is_empty())
+                .map(scalar)
+                .collect();
+            if v.is_empty() {
+                return Err(format!(
+                    "{key}: expected a list a,b,c or a range START:STOP:COUNT[:log]"
+                ));
+            }
+            v
+        }
+        3 | 4 => {
+            let log = match parts.get(3).map(|p| p.trim()) {
+                None => false,
+                Some("log") => true,
+                Some(other) => {
+                    return Err(format!("{key}: range suffix `{other}`: expected `log`"))
+                }
+            };
+            let start = number("START", parts[0]).map_err(|e| format!("{key}: {e}"))?;
+            let stop = number("STOP", parts[1]).map_err(|e| format!("{key}: {e}"))?;
+            let count: usize = parts[2]
+                .trim()
+                .parse()
+                .ok()
+                .filter(|&c| (1..=MAX_VALUES).contains(&c))
+                .ok_or_else(|| {
+                    format!(
+                        "{key}: COUNT `{}` must be an integer in 1..={MAX_VALUES}",
+                        parts[2].trim()
+                    )
+                })?;
+            if !(start.is_finite() && stop.is_finite()) {
+                return Err(format!("{key}: START and STOP must be finite"));
+            }
+            if log && !(start > 0.0 && stop > 0.0) {
+                return Err(format!(
+                    "{key}: a log range needs START > 0 and STOP > 0 (got {start}:{stop})"
+                ));
+            }
+            spaced(start, stop, count, log)
+                .into_iter()
+                .map(toml::Value::Float)
+                .collect()
+        }
+        _ => {
+            return Err(format!(
+                "{key}: expected a list a,b,c or a range START:STOP:COUNT[:log]"
+            ))
+        }
+    };
+    Ok(Vary { key, values })
 }
 
 #[cfg(test)]
@@ -105,6 +204,34 @@ mod tests {
             "0:5:3",
         ] {
             assert!(parse_slenderness_spec(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn vary_values() {
+        let v = parse_vary("beam.law=eb,timoshenko").unwrap();
+        assert_eq!(v.key, "beam.law");
+        assert_eq!(
+            v.values,
+            vec![
+                toml::Value::String("eb".into()),
+                toml::Value::String("timoshenko".into())
+            ]
+        );
+        let v = parse_vary("resolution.elements=16,32").unwrap();
+        assert_eq!(v.values[1], toml::Value::Integer(32));
+        let v = parse_vary("beam.slenderness=2:50:100:log").unwrap();
+        assert_eq!(v.values.len(), 100);
+        assert_eq!(v.values[99], toml::Value::Float(50.0));
+        for bad in [
+            "beam.law",
+            "=1,2",
+            "a..b=1",
+            "x=1:2",
+            "x=0:1:3:log",
+            "x=1:2:0",
+        ] {
+            assert!(parse_vary(bad).is_err(), "{bad}");
         }
     }
 }

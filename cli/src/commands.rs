@@ -1,0 +1,545 @@
+//! The subcommands: argument handling, output and exit codes around the library.
+
+use crate::{CriticalMethod, Format, RowFormat};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::Value;
+use softbeam_cli::args::{Model, ModelList};
+use softbeam_cli::plot::{self, Series};
+use softbeam_cli::range::{Slenderness, Vary};
+use softbeam_cli::run::{CriticalResult, PathResult, RunResult, TraceRecord};
+use softbeam_cli::scene_file::SceneFile;
+use softbeam_cli::{output, sweep};
+use softbeam_incremental::Resolution;
+use softbeam_model::Support;
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+
+type CmdResult = Result<(), (u8, String)>;
+
+/// The built-in default scene (`sweep --default`): the pinned-pinned column's critical load.
+pub const DEFAULT_SCENE: &str = include_str!("../../examples/pinned-critical.toml");
+
+fn io_err(e: impl std::fmt::Display) -> (u8, String) {
+    (1, format!("error: writing output: {e}"))
+}
+
+fn create(path: &Path, option: &str) -> Result<std::fs::File, (u8, String)> {
+    std::fs::File::create(path).map_err(|e| {
+        (
+            2,
+            format!("error: {option}: cannot create `{}`: {e}", path.display()),
+        )
+    })
+}
+
+fn read_scene(path: &Path) -> Result<(String, SceneFile), (u8, String)> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        (
+            2,
+            format!("error: SCENE: cannot read `{}`: {e}", path.display()),
+        )
+    })?;
+    let scene =
+        SceneFile::from_toml(&text).map_err(|e| (2, format!("error: {}: {e}", path.display())))?;
+    Ok((text, scene))
+}
+
+fn run_scene(path: &Path) -> Result<RunResult, (u8, String)> {
+    let (_, scene) = read_scene(path)?;
+    scene
+        .run()
+        .map_err(|e| (e.exit_code(), format!("error: {}: {e}", path.display())))
+}
+
+fn plot_result(file: &Path, r: &RunResult) -> CmdResult {
+    let res = match r {
+        RunResult::Critical(c) => plot::critical_plot(file, c),
+        RunResult::Path(p) => plot::path_plot(file, p),
+    };
+    res.map_err(|e| {
+        let code = if e.starts_with("--plot") { 2 } else { 1 };
+        (code, format!("error: {e}"))
+    })?;
+    eprintln!("wrote {}", file.display());
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn critical(
+    model: Model,
+    bc: Support,
+    slenderness: f64,
+    mode: u32,
+    method: CriticalMethod,
+    elements: Option<usize>,
+    order: Option<usize>,
+    format: Format,
+) -> CmdResult {
+    let r = match method {
+        CriticalMethod::Analytic => {
+            if elements.is_some() || order.is_some() {
+                return Err((
+                    2,
+                    "error: --elements and --order apply only to --method discrete".into(),
+                ));
+            }
+            output::evaluate(model, bc, slenderness, mode)
+        }
+        CriticalMethod::Discrete => {
+            let d = Resolution::default();
+            let res = Resolution {
+                elements: elements.unwrap_or(d.elements),
+                order: order.unwrap_or(d.order),
+            };
+            output::evaluate_discrete(model, bc, slenderness, mode, res)
+                .map_err(|e| (2, format!("error: {e}")))?
+        }
+    };
+    let stdout = std::io::stdout();
+    match format {
+        Format::Table => write!(stdout.lock(), "{}", output::table(&r)).map_err(io_err),
+        Format::Json => {
+            let s = serde_json::to_string_pretty(&r).map_err(io_err)?;
+            writeln!(stdout.lock(), "{s}").map_err(io_err)
+        }
+        Format::Csv => output::write_csv(stdout.lock(), &[r]).map_err(io_err),
+    }
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or_else(|| "-".into(), |v| format!("{v:.10}"))
+}
+
+fn critical_table(c: &CriticalResult) -> String {
+    let mut s = format!(
+        "law              {}\nslenderness L/H  {}\nmethod           {}{}\n",
+        c.law,
+        c.slenderness,
+        c.method,
+        c.elements.map_or_else(String::new, |n| format!(
+            " ({n} elements of order {})",
+            c.order.unwrap_or(0)
+        ))
+    );
+    for p in &c.points {
+        s += &format!(
+            "mode {}           load p = {:.10e}  (F L^2/EI = {:.10})  stretch {}  {}{}\n",
+            p.mode,
+            p.load,
+            p.load_ei,
+            opt(p.stretch),
+            p.kind,
+            p.force_si
+                .map_or_else(String::new, |f| format!("  ({f:.6e} N)"))
+        );
+    }
+    s + &format!("outcome          {}\n", c.outcome)
+}
+
+fn path_table(p: &PathResult) -> String {
+    let mut s = format!(
+        "{} of {} at L/H = {} ({} elements of order {}){}\n{:>5} {:>14} {:>13} {:>13} {:>13} {:>13} {:>13} {:>6} special\n",
+        p.kind,
+        p.law,
+        p.slenderness,
+        p.elements,
+        p.order,
+        p.critical_load
+            .map_or_else(String::new, |c| format!(", from the critical load p = {c:.10e}")),
+        "step", "load_ei", "tip_x", "tip_y", "tip_rot", "mid_defl", "shortening", "stable"
+    );
+    for r in &p.records {
+        s += &format!(
+            "{:>5} {:>14.8} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>6} {}\n",
+            r.step,
+            r.load_ei,
+            r.tip_x,
+            r.tip_y,
+            r.tip_rotation,
+            r.mid_deflection,
+            r.end_shortening,
+            r.stable.map_or("?", |b| if b { "yes" } else { "no" }),
+            r.special.unwrap_or("")
+        );
+    }
+    s + &format!("stop: {}\n", p.stop)
+}
+
+fn write_records<W: Write>(w: W, format: RowFormat, recs: &[TraceRecord]) -> Result<(), String> {
+    match format {
+        RowFormat::Csv => {
+            let mut wr = csv::Writer::from_writer(w);
+            for r in recs {
+                wr.serialize(r).map_err(|e| e.to_string())?;
+            }
+            wr.flush().map_err(|e| e.to_string())
+        }
+        RowFormat::Jsonl => {
+            let mut w = std::io::BufWriter::new(w);
+            for r in recs {
+                let s = serde_json::to_string(r).map_err(|e| e.to_string())?;
+                writeln!(w, "{s}").map_err(|e| e.to_string())?;
+            }
+            w.flush().map_err(|e| e.to_string())
+        }
+    }
+}
+
+pub fn run(scene: &Path, format: Format, plot_file: Option<&Path>) -> CmdResult {
+    let r = run_scene(scene)?;
+    let stdout = std::io::stdout();
+    match (&r, format) {
+        (_, Format::Json) => {
+            let s = serde_json::to_string_pretty(&r).map_err(io_err)?;
+            writeln!(stdout.lock(), "{s}").map_err(io_err)?;
+        }
+        (RunResult::Critical(c), Format::Table) => {
+            write!(stdout.lock(), "{}", critical_table(c)).map_err(io_err)?
+        }
+        (RunResult::Path(p), Format::Table) => {
+            write!(stdout.lock(), "{}", path_table(p)).map_err(io_err)?
+        }
+        (RunResult::Critical(c), Format::Csv) => {
+            let mut w = csv::Writer::from_writer(stdout.lock());
+            w.write_record([
+                "method",
+                "elements",
+                "law",
+                "slenderness",
+                "mode",
+                "load",
+                "load_ei",
+                "stretch",
+                "strain",
+                "kind",
+                "outcome",
+            ])
+            .map_err(io_err)?;
+            let o = |x: Option<f64>| x.map_or_else(String::new, |v| v.to_string());
+            for p in &c.points {
+                w.write_record([
+                    c.method.to_string(),
+                    c.elements.map_or_else(String::new, |n| n.to_string()),
+                    c.law.to_string(),
+                    c.slenderness.to_string(),
+                    p.mode.to_string(),
+                    p.load.to_string(),
+                    p.load_ei.to_string(),
+                    o(p.stretch),
+                    o(p.strain),
+                    p.kind.to_string(),
+                    c.outcome.clone(),
+                ])
+                .map_err(io_err)?;
+            }
+            w.flush().map_err(io_err)?;
+        }
+        (RunResult::Path(p), Format::Csv) => {
+            write_records(stdout.lock(), RowFormat::Csv, &p.records).map_err(io_err)?
+        }
+    }
+    if let Some(f) = plot_file {
+        plot_result(f, &r)?;
+    }
+    Ok(())
+}
+
+pub fn trace(
+    scene: &Path,
+    format: RowFormat,
+    out: Option<&Path>,
+    plot_file: Option<&Path>,
+) -> CmdResult {
+    let (_, sf) = read_scene(scene)?;
+    let kind = sf.analysis.kind.trim().to_ascii_lowercase();
+    if kind != "path" && kind != "post-buckling" {
+        return Err((
+            2,
+            format!(
+                "error: {}: analysis.kind = \"{}\": trace needs \"path\" or \"post-buckling\" (use `softbeam run` for a critical load)",
+                scene.display(),
+                sf.analysis.kind
+            ),
+        ));
+    }
+    let r = sf
+        .run()
+        .map_err(|e| (e.exit_code(), format!("error: {}: {e}", scene.display())))?;
+    let RunResult::Path(p) = &r else {
+        return Err((1, "error: the scene did not produce a path".into()));
+    };
+    match out {
+        Some(f) => write_records(create(f, "--out")?, format, &p.records).map_err(io_err)?,
+        None => write_records(std::io::stdout().lock(), format, &p.records).map_err(io_err)?,
+    }
+    eprintln!("{} points; stop: {}", p.records.len(), p.stop);
+    if let Some(f) = plot_file {
+        plot_result(f, &r)?;
+    }
+    Ok(())
+}
+
+pub fn sweep_closed(
+    models: &ModelList,
+    bc: Support,
+    s: &Slenderness,
+    mode: u32,
+    out: Option<&Path>,
+    plot_file: Option<&Path>,
+) -> CmdResult {
+    let points: Vec<(Model, f64)> = models
+        .0
+        .iter()
+        .flat_map(|&m| s.0.iter().map(move |&s| (m, s)))
+        .collect();
+    // Parallel over points; collect() keeps the input order.
+    let records: Vec<output::Record> = points
+        .par_iter()
+        .map(|&(m, s)| output::evaluate(m, bc, s, mode))
+        .collect();
+    match out {
+        Some(path) => {
+            output::write_sweep_csv(std::io::BufWriter::new(create(path, "--out")?), &records)
+                .map_err(io_err)?
+        }
+        None => output::write_sweep_csv(std::io::stdout().lock(), &records).map_err(io_err)?,
+    }
+    if let Some(f) = plot_file {
+        let series: Vec<Series> = models
+            .0
+            .iter()
+            .map(|m| Series {
+                name: m.to_string(),
+                points: records
+                    .iter()
+                    .filter(|r| r.model == m.to_string())
+                    .filter_map(|r| r.critical_load.map(|p| (r.slenderness, p)))
+                    .collect(),
+                dashed: *m == Model::Slab,
+            })
+            .collect();
+        plot::sweep_plot(
+            f,
+            &format!("critical load, {bc} column, mode {mode}"),
+            "slenderness L/H (-)",
+            "critical load P/(mu B H) (-)",
+            &series,
+            true,
+            true,
+        )
+        .map_err(|e| (1, format!("error: {e}")))?;
+        eprintln!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+pub struct SweepArgs<'a> {
+    pub scene: Option<&'a Path>,
+    pub vary: &'a [Vary],
+    pub format: RowFormat,
+    pub out: Option<&'a Path>,
+    pub resume: bool,
+    pub shard: (usize, usize),
+    pub plot: Option<&'a Path>,
+}
+
+pub fn sweep_scene(a: SweepArgs<'_>) -> CmdResult {
+    let (name, text) = match a.scene {
+        Some(p) => (p.display().to_string(), read_scene(p)?.0),
+        None => ("default scene".to_string(), DEFAULT_SCENE.to_string()),
+    };
+    let base: toml::Table =
+        toml::from_str(&text).map_err(|e| (2, format!("error: {name}: {e}")))?;
+    // Every --vary key must be a key of the format: check on the first point.
+    let pts = sweep::points(a.vary, a.shard).map_err(|e| (2, format!("error: {e}")))?;
+    if let Some(p0) = sweep::points(a.vary, (1, 1))
+        .ok()
+        .and_then(|v| v.into_iter().next())
+    {
+        if let Err(e) = sweep::scene_at(&base, a.vary, &p0) {
+            if matches!(e, softbeam_cli::SceneFileError::UnknownKey { .. })
+                || e.to_string().starts_with("--vary")
+            {
+                return Err((2, format!("error: --vary: {e}")));
+            }
+        }
+    }
+    let kinds = sweep::kinds(&base, a.vary, &pts);
+    let columns = sweep::columns(a.vary, kinds);
+    let format = match a.format {
+        RowFormat::Csv => sweep::Format::Csv,
+        RowFormat::Jsonl => sweep::Format::Jsonl,
+    };
+    let nkeys = a.vary.len();
+    let (done, out): (std::collections::HashSet<Vec<String>>, Box<dyn Write>) = match a.out {
+        Some(path) if a.resume && path.exists() => {
+            let old = std::fs::read_to_string(path).map_err(|e| {
+                (
+                    2,
+                    format!("error: --resume: cannot read `{}`: {e}", path.display()),
+                )
+            })?;
+            let (done, complete) = sweep::done_keys(&old, format, &columns, nkeys)
+                .map_err(|e| (2, format!("error: {e}")))?;
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(|e| {
+                    (
+                        2,
+                        format!("error: --out: cannot open `{}`: {e}", path.display()),
+                    )
+                })?;
+            f.set_len(complete as u64).map_err(io_err)?;
+            let mut f = f;
+            std::io::Seek::seek(&mut f, std::io::SeekFrom::End(0)).map_err(io_err)?;
+            (done, Box::new(f))
+        }
+        Some(path) => (Default::default(), Box::new(create(path, "--out")?)),
+        None => (Default::default(), Box::new(std::io::stdout())),
+    };
+    let header = done.is_empty()
+        && !(a.resume
+            && a.out
+                .is_some_and(|p| std::fs::metadata(p).map(|m| m.len() > 0).unwrap_or(false)));
+    let todo: Vec<sweep::Point> = pts
+        .into_iter()
+        .filter(|p| {
+            let key: Vec<String> = sweep::key_cells(p).iter().map(sweep::render).collect();
+            !done.contains(&key)
+        })
+        .collect();
+    let mut w = sweep::RowWriter::new(
+        std::io::BufWriter::new(out),
+        format,
+        columns.clone(),
+        header,
+    )
+    .map_err(io_err)?;
+    let bar = if std::io::stderr().is_terminal() {
+        let b =
+            ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
+        if let Ok(st) = ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} points, {elapsed} elapsed, eta {eta}",
+        ) {
+            b.set_style(st);
+        }
+        Some(b)
+    } else {
+        None
+    };
+    let mut rows: Vec<Vec<Value>> = Vec::new();
+    let mut failed = 0usize;
+    sweep::run_points(&base, a.vary, &todo, kinds, |_, row| {
+        if !row.last().is_none_or(Value::is_null) {
+            failed += 1;
+        }
+        w.row(&row)?;
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+        if a.plot.is_some() {
+            rows.push(row);
+        }
+        Ok(())
+    })
+    .map_err(io_err)?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    eprintln!(
+        "{} points computed{}{}",
+        todo.len(),
+        if done.is_empty() {
+            String::new()
+        } else {
+            format!(", {} already in the output", done.len())
+        },
+        if failed > 0 {
+            format!(", {failed} failed (see the error column)")
+        } else {
+            String::new()
+        }
+    );
+    if let Some(f) = a.plot {
+        sweep_plot(f, a.vary, &columns, &rows, &name)?;
+    }
+    Ok(())
+}
+
+fn as_f64(v: &Value) -> Option<f64> {
+    v.as_f64()
+}
+
+fn sweep_plot(
+    file: &Path,
+    vary: &[Vary],
+    columns: &[String],
+    rows: &[Vec<Value>],
+    name: &str,
+) -> CmdResult {
+    let numeric = |j: usize| rows.iter().all(|r| r[j].is_number());
+    let xj = vary
+        .iter()
+        .position(|v| v.key == "beam.slenderness")
+        .or_else(|| (0..vary.len()).find(|&j| numeric(j)))
+        .ok_or((
+            2,
+            "error: --plot: a sweep plot needs a numeric --vary key for the x axis".to_string(),
+        ))?;
+    let col = |n: &str| columns.iter().position(|c| c == n);
+    let (yj, y_desc) = match col("critical_load") {
+        Some(j) if rows.iter().any(|r| r[j].is_number()) => {
+            (j, "critical load p (P/(mu B H), or q L/(mu B H)) (-)")
+        }
+        _ => (
+            col("peak_load_ei").ok_or((1, "error: --plot: nothing to plot".to_string()))?,
+            "largest load on the path F L^2/EI (-)",
+        ),
+    };
+    let mut series: Vec<Series> = Vec::new();
+    for r in rows {
+        let label: Vec<String> = (0..vary.len())
+            .filter(|&j| j != xj)
+            .map(|j| {
+                format!(
+                    "{}={}",
+                    vary[j].key.rsplit('.').next().unwrap_or(""),
+                    sweep::render(&r[j])
+                )
+            })
+            .collect();
+        let label = if label.is_empty() {
+            "result".to_string()
+        } else {
+            label.join(", ")
+        };
+        let pt = match (as_f64(&r[xj]), as_f64(&r[yj])) {
+            (Some(x), Some(y)) => Some((x, y)),
+            _ => None,
+        };
+        let dashed = label.contains("law=slab");
+        match series.iter_mut().find(|s| s.name == label) {
+            Some(s) => s.points.extend(pt),
+            None => series.push(Series {
+                name: label,
+                points: pt.into_iter().collect(),
+                dashed,
+            }),
+        }
+    }
+    let log = vary[xj].key == "beam.slenderness";
+    plot::sweep_plot(
+        file,
+        &format!("sweep of {name}"),
+        &format!("{} (-)", vary[xj].key),
+        y_desc,
+        &series,
+        log,
+        log,
+    )
+    .map_err(|e| (1, format!("error: {e}")))?;
+    eprintln!("wrote {}", file.display());
+    Ok(())
+}

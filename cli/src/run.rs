@@ -1,0 +1,484 @@
+//! Running a scene: `SceneFile::run` computes only what the scene asks for and returns typed,
+//! serialisable results.
+
+use crate::scene_file::{AnalysisPlan, Method, Model, Plan, SceneFile, SceneFileError, Units};
+use serde::Serialize;
+use softbeam_bifurcation::continuation::{
+    fundamental_critical_state, measures, switch_from_critical, Branch, BranchPoint, Continuation,
+    ContinuationOptions, MonitorBound, Quantity, SwitchError,
+};
+use softbeam_bifurcation::critical::{
+    critical_points, CriticalError, CriticalKind, CriticalOptions,
+};
+use softbeam_incremental::{Discretisation, SceneError};
+use softbeam_model::analytic::closed_form;
+use softbeam_model::slab::slab_critical;
+use thiserror::Error;
+
+/// Why a run failed: bad input (exit code 2) or a runtime failure (exit code 1).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum RunError {
+    /// The scene is invalid (names the key).
+    #[error(transparent)]
+    Input(#[from] SceneFileError),
+    /// The computation failed.
+    #[error("{0}")]
+    Runtime(String),
+}
+
+impl RunError {
+    /// The process exit code: 2 for bad input, 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            RunError::Input(_) => 2,
+            RunError::Runtime(_) => 1,
+        }
+    }
+}
+
+/// One critical load.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalValue {
+    /// Mode number.
+    pub mode: u32,
+    /// Critical load parameter `p` (`mu B H`, or `mu B H / L` for distributed loads).
+    pub load: f64,
+    /// `3 s^2 p`: `F L^2 / EI` or `q L^3 / EI`.
+    pub load_ei: f64,
+    /// Midline stretch at midspan at the critical state.
+    pub stretch: Option<f64>,
+    /// `1 - stretch`.
+    pub strain: Option<f64>,
+    /// `bifurcation` or `limit-point`.
+    pub kind: &'static str,
+    /// Force (N; N/m... times L for distributed loads: `p mu B H`) when SI values are given.
+    pub force_si: Option<f64>,
+    /// Discrete only: the mode shape, `(X/L, v/max|v|)` at 41 points.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Vec<[f64; 2]>>,
+}
+
+/// The result of a critical analysis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalResult {
+    /// `analytic` or `discrete`.
+    pub method: &'static str,
+    /// Elements (discrete only).
+    pub elements: Option<usize>,
+    /// Element order (discrete only).
+    pub order: Option<usize>,
+    /// Law name.
+    pub law: &'static str,
+    /// `L / H`.
+    pub slenderness: f64,
+    /// The critical loads found, in mode order.
+    pub points: Vec<CriticalValue>,
+    /// `ok`, or why there are fewer points than asked for.
+    pub outcome: String,
+    /// SI units, if given.
+    pub units: Option<Units>,
+}
+
+/// One point of a path (the `trace` record).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TraceRecord {
+    /// Point number (0 = start).
+    pub step: usize,
+    /// Load parameter `p`.
+    pub load: f64,
+    /// `3 s^2 p` (`F L^2 / EI`, `q L^3 / EI`).
+    pub load_ei: f64,
+    /// Axial displacement of `X = L`, / L.
+    pub tip_x: f64,
+    /// Transverse displacement of `X = L`, / L.
+    pub tip_y: f64,
+    /// Cross-section rotation at `X = L` (rad).
+    pub tip_rotation: f64,
+    /// Transverse displacement at `X = L/2`, / L.
+    pub mid_deflection: f64,
+    /// `-(u(L) - u(0)) / L`.
+    pub end_shortening: f64,
+    /// Stability (index 0); `None` where the inertia is unavailable.
+    pub stable: Option<bool>,
+    /// `fold`, `branch_point`, `limit` or `None`.
+    pub special: Option<&'static str>,
+}
+
+/// A deformed shape: `(x/L, y/L)` of the centreline.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Shape {
+    /// Point number.
+    pub step: usize,
+    /// `3 s^2 p`.
+    pub load_ei: f64,
+    /// Centreline points.
+    pub points: Vec<[f64; 2]>,
+}
+
+/// The result of a path or post-buckling analysis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PathResult {
+    /// `path` or `post-buckling`.
+    pub kind: &'static str,
+    /// Law name.
+    pub law: &'static str,
+    /// `L / H`.
+    pub slenderness: f64,
+    /// Elements.
+    pub elements: usize,
+    /// Element order.
+    pub order: usize,
+    /// Post-buckling: the critical load the branch starts from.
+    pub critical_load: Option<f64>,
+    /// The points.
+    pub records: Vec<TraceRecord>,
+    /// Why the path stopped.
+    pub stop: String,
+    /// Deformed shapes at up to 7 points along the path.
+    pub shapes: Vec<Shape>,
+}
+
+/// The result of running a scene.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "analysis", rename_all = "kebab-case")]
+pub enum RunResult {
+    /// Critical loads.
+    Critical(CriticalResult),
+    /// A path.
+    Path(PathResult),
+}
+
+impl SceneFile {
+    /// Validates and runs the scene.
+    pub fn run(&self) -> Result<RunResult, RunError> {
+        let plan = self.plan()?;
+        plan.run()
+    }
+}
+
+fn unreachable_load(key_load: f64, p_cr: f64) -> RunError {
+    RunError::Input(SceneFileError::Invalid {
+        key: "analysis.max_load".into(),
+        value: format!("{key_load}"),
+        expected: format!(
+            "unreachable: the critical load is p = {p_cr} (max_load_ei = 3 s^2 p); raise the bound or remove it"
+        ),
+    })
+}
+
+fn scene_error(e: SceneError) -> RunError {
+    let key = match &e {
+        SceneError::Mechanism { .. } => "supports",
+        SceneError::UnsupportedLaw { .. } => "beam.law",
+        SceneError::Invalid { .. } => "scene",
+    };
+    RunError::Input(SceneFileError::Invalid {
+        key: key.into(),
+        value: String::new(),
+        expected: e.to_string(),
+    })
+}
+
+impl Plan {
+    fn discretisation(&self) -> Result<Discretisation, RunError> {
+        let sc = self
+            .scene
+            .as_ref()
+            .ok_or_else(|| RunError::Runtime("no discrete scene".into()))?;
+        Discretisation::new(sc).map_err(scene_error)
+    }
+
+    fn load_ei(&self, p: f64) -> f64 {
+        3.0 * self.slenderness * self.slenderness * p
+    }
+
+    /// Runs the plan.
+    pub fn run(&self) -> Result<RunResult, RunError> {
+        match &self.analysis {
+            AnalysisPlan::Critical {
+                method,
+                mode,
+                count,
+                max_load,
+            } => match method {
+                Method::Analytic => self.critical_analytic(*mode, *count, *max_load),
+                Method::Discrete => self.critical_discrete(*mode, *count, *max_load),
+            }
+            .map(RunResult::Critical),
+            AnalysisPlan::Path { .. } | AnalysisPlan::PostBuckling { .. } => {
+                self.path().map(RunResult::Path)
+            }
+        }
+    }
+
+    fn critical_analytic(
+        &self,
+        mode: u32,
+        count: u32,
+        max_load: Option<f64>,
+    ) -> Result<CriticalResult, RunError> {
+        let (bc, scale) = self
+            .column
+            .ok_or_else(|| RunError::Runtime("no closed form for this scene".into()))?;
+        let mut points = Vec::new();
+        let mut outcome = "ok".to_string();
+        for n in mode..mode + count {
+            let r = match self.model {
+                Model::Law(k) => closed_form(k, bc, self.slenderness, n),
+                Model::Slab => slab_critical(bc, self.slenderness, n),
+            };
+            match r {
+                Ok(c) if c.load.is_finite() => {
+                    let p = c.load / scale;
+                    if let Some(m) = max_load {
+                        if p > m {
+                            if points.is_empty() {
+                                return Err(unreachable_load(m, p));
+                            }
+                            outcome =
+                                format!("modes above {} are beyond analysis.max_load = {m}", n - 1);
+                            break;
+                        }
+                    }
+                    points.push(CriticalValue {
+                        mode: n,
+                        load: p,
+                        load_ei: self.load_ei(p),
+                        stretch: Some(c.stretch).filter(|x| x.is_finite()),
+                        strain: Some(c.strain).filter(|x| x.is_finite()),
+                        kind: "bifurcation",
+                        force_si: self.units.map(|u| p * u.force),
+                        shape: None,
+                    });
+                }
+                Ok(_) => {
+                    outcome = format!("mode {n}: non-finite closed form");
+                    break;
+                }
+                Err(e) => {
+                    outcome = format!("mode {n}: {e}");
+                    break;
+                }
+            }
+        }
+        Ok(CriticalResult {
+            method: "analytic",
+            elements: None,
+            order: None,
+            law: self.model.name(),
+            slenderness: self.slenderness,
+            points,
+            outcome,
+            units: self.units,
+        })
+    }
+
+    fn critical_discrete(
+        &self,
+        mode: u32,
+        count: u32,
+        max_load: Option<f64>,
+    ) -> Result<CriticalResult, RunError> {
+        let d = self.discretisation()?;
+        let opts = CriticalOptions {
+            max_load,
+            ..CriticalOptions::default()
+        };
+        let wanted = (mode + count - 1) as usize;
+        let (found, outcome) = match critical_points(&d, wanted, &opts) {
+            Ok(r) => (r.points, "ok".to_string()),
+            Err(CriticalError::NotFound {
+                found, searched_to, ..
+            }) => {
+                if let (Some(m), true) = (max_load, found.len() < mode as usize) {
+                    return Err(RunError::Input(SceneFileError::Invalid {
+                        key: "analysis.max_load".into(),
+                        value: format!("{m}"),
+                        expected: format!(
+                            "unreachable: mode {mode} has no critical point up to p = {searched_to:e}; raise the bound"
+                        ),
+                    }));
+                }
+                let msg = format!(
+                    "found {} of {wanted} critical points up to p = {searched_to:e}",
+                    found.len()
+                );
+                (found, msg)
+            }
+            Err(CriticalError::LimitPoint { p, found, .. }) => (
+                found,
+                format!("the fundamental path has a limit point near p = {p:e}"),
+            ),
+            Err(e @ CriticalError::Solve { .. }) | Err(e @ CriticalError::Linearisation { .. }) => {
+                return Err(RunError::Runtime(e.to_string()))
+            }
+            Err(CriticalError::NoScale(e)) => (Vec::new(), format!("no critical point: {e}")),
+        };
+        let points = found
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i + 1 >= mode as usize)
+            .map(|(i, c)| {
+                let shape: Vec<[f64; 2]> = (0..=40)
+                    .map(|k| {
+                        let x = k as f64 / 40.0;
+                        [x, d.field(&c.mode, x).1]
+                    })
+                    .collect();
+                let m = shape.iter().fold(0.0f64, |m, p| m.max(p[1].abs()));
+                let shape = shape
+                    .into_iter()
+                    .map(|[x, v]| [x, if m > 0.0 { v / m } else { 0.0 }])
+                    .collect();
+                CriticalValue {
+                    mode: (i + 1) as u32,
+                    load: c.p,
+                    load_ei: self.load_ei(c.p),
+                    stretch: Some(c.stretch_mid).filter(|x| x.is_finite()),
+                    strain: Some(1.0 - c.stretch_mid).filter(|x| x.is_finite()),
+                    kind: match c.kind {
+                        CriticalKind::Bifurcation => "bifurcation",
+                        CriticalKind::LimitPoint => "limit-point",
+                    },
+                    force_si: self.units.map(|u| c.p * u.force),
+                    shape: Some(shape),
+                }
+            })
+            .collect();
+        let sc = d.scene();
+        Ok(CriticalResult {
+            method: "discrete",
+            elements: Some(sc.resolution.elements),
+            order: Some(sc.resolution.order),
+            law: self.model.name(),
+            slenderness: self.slenderness,
+            points,
+            outcome,
+            units: self.units,
+        })
+    }
+
+    fn continuation_options(
+        &self,
+        max_load: Option<f64>,
+        max_points: usize,
+        max_end_rotation: Option<f64>,
+    ) -> ContinuationOptions {
+        ContinuationOptions {
+            max_points,
+            p_max: max_load.unwrap_or(f64::INFINITY),
+            p_min: if max_load.is_some() {
+                -max_load.unwrap_or(0.0)
+            } else {
+                f64::NEG_INFINITY
+            },
+            monitor: max_end_rotation.map(|bound| MonitorBound {
+                quantity: Quantity::Rotation { at: 0.0 },
+                bound,
+            }),
+            ..ContinuationOptions::default()
+        }
+    }
+
+    fn path(&self) -> Result<PathResult, RunError> {
+        let d = self.discretisation()?;
+        let (branch, kind, critical_load): (Branch, &'static str, Option<f64>) = match &self
+            .analysis
+        {
+            AnalysisPlan::Path {
+                max_load,
+                max_points,
+                max_end_rotation,
+            } => {
+                let opts =
+                    self.continuation_options(Some(*max_load), *max_points, *max_end_rotation);
+                let c = Continuation::new(&d, &vec![0.0; d.ndof()], 0.0, opts)
+                    .map_err(|e| RunError::Runtime(e.to_string()))?;
+                (c.run(), "path", None)
+            }
+            AnalysisPlan::PostBuckling {
+                mode,
+                sign,
+                max_load,
+                max_points,
+                max_end_rotation,
+            } => {
+                let crit = fundamental_critical_state(&d, *mode as usize).map_err(|e| match e {
+                    SwitchError::NotFound { .. } => RunError::Input(SceneFileError::Invalid {
+                        key: "analysis.mode".into(),
+                        value: mode.to_string(),
+                        expected: format!(
+                            "the fundamental path has no critical point of this mode: {e}"
+                        ),
+                    }),
+                    other => RunError::Runtime(other.to_string()),
+                })?;
+                if let Some(m) = max_load {
+                    if crit.p >= *m {
+                        return Err(unreachable_load(*m, crit.p));
+                    }
+                }
+                // The post-buckling load of a softening column falls: bound it below at 0.
+                let mut opts = self.continuation_options(*max_load, *max_points, *max_end_rotation);
+                opts.p_min = 0.0;
+                let c = switch_from_critical(&d, &crit, *sign, opts)
+                    .map_err(|e| RunError::Runtime(e.to_string()))?;
+                (c.run(), "post-buckling", Some(crit.p))
+            }
+            AnalysisPlan::Critical { .. } => unreachable!("path() is only called for paths"),
+        };
+        let records: Vec<TraceRecord> =
+            branch.points.iter().map(|bp| self.record(&d, bp)).collect();
+        let n = branch.points.len();
+        let picks: Vec<usize> = if n <= 7 {
+            (0..n).collect()
+        } else {
+            (0..7).map(|k| k * (n - 1) / 6).collect()
+        };
+        let shapes = picks
+            .into_iter()
+            .map(|i| {
+                let bp = &branch.points[i];
+                Shape {
+                    step: bp.step,
+                    load_ei: self.load_ei(bp.p),
+                    points: (0..=60)
+                        .map(|k| {
+                            let x = k as f64 / 60.0;
+                            let (u, v, _) = d.field(&bp.u, x);
+                            [x + u, v]
+                        })
+                        .collect(),
+                }
+            })
+            .collect();
+        let sc = d.scene();
+        Ok(PathResult {
+            kind,
+            law: self.model.name(),
+            slenderness: self.slenderness,
+            elements: sc.resolution.elements,
+            order: sc.resolution.order,
+            critical_load,
+            records,
+            stop: branch.stop.to_string(),
+            shapes,
+        })
+    }
+
+    fn record(&self, d: &Discretisation, bp: &BranchPoint) -> TraceRecord {
+        let m = measures(d, &bp.u);
+        TraceRecord {
+            step: bp.step,
+            load: bp.p,
+            load_ei: self.load_ei(bp.p),
+            tip_x: m.tip_x,
+            tip_y: m.tip_y,
+            tip_rotation: m.tip_rotation,
+            mid_deflection: m.mid_deflection,
+            end_shortening: m.end_shortening,
+            stable: bp.is_stable(),
+            special: bp.special.as_ref().map(|s| s.kind.name()),
+        }
+    }
+}
