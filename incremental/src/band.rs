@@ -94,6 +94,22 @@ impl BandMatrix {
         y
     }
 
+    /// `y = |K| |x|` (entrywise absolute values): the size of the terms that make up `K x`,
+    /// hence the round-off floor `~ eps |K| |x|` of a residual assembled from them.
+    pub fn abs_mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.n];
+        for j in 0..self.n {
+            let base = j * (self.kd + 1);
+            y[j] += self.data[base].abs() * x[j].abs();
+            for d in 1..=self.kd.min(self.n - 1 - j) {
+                let a = self.data[base + d].abs();
+                y[j + d] += a * x[j].abs();
+                y[j] += a * x[j + d].abs();
+            }
+        }
+        y
+    }
+
     /// Largest absolute entry.
     pub fn max_abs(&self) -> f64 {
         self.data.iter().fold(0.0f64, |m, v| m.max(v.abs()))

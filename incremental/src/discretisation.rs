@@ -677,8 +677,9 @@ impl Discretisation {
         out
     }
 
-    /// A force scale for convergence tests: the largest load entry at `p`, floored by the
-    /// bending stiffness scale `EI / L^2 = 1 / (3 s^2)` (in `mu B H`).
+    /// A force scale for convergence tests: the largest load entry at `p` (couples as `C / s`).
+    /// Residuals are measured relative to it, so tiny loads are solved to the same relative
+    /// accuracy as large ones; the round-off floor of the residual is handled by the solvers.
     pub fn force_scale(&self, p: f64) -> f64 {
         let m = self
             .fixed
@@ -693,9 +694,7 @@ impl Discretisation {
             .map(|(_, c)| c.abs())
             .chain(self.scaled.moments.iter().map(|(_, c)| (p * c).abs()))
             .fold(0.0f64, f64::max);
-        let s = self.scene.slenderness;
-        m.max(mm)
-            .max(1.0 / (3.0 * s * s) / self.elements.len() as f64)
+        m.max(mm).max(f64::MIN_POSITIVE)
     }
 }
 

@@ -4,8 +4,9 @@
 //! `alpha = 2^-k` that satisfies Armijo's condition (`c = 1e-4`) on the total potential (when
 //! `K` is positive definite, so `du` descends it) or on `||R||_2` (always a descent direction
 //! of `||R||_2^2`) and stays inside the law's domain.
-//! Converged when `||R||_inf <= rtol * F` (`F` = [`Discretisation::force_scale`]) or when the
-//! full step is at round-off level.
+//! Converged when `||R||_inf <= rtol * F` (`F` = [`Discretisation::force_scale`]), when the
+//! residual is at its round-off floor (`|R_i| <= 64 eps (|K| |u|)_i` for every entry) after at
+//! least one iteration, or when the full step is at round-off level.
 
 use crate::discretisation::{Discretisation, EvalError, Need};
 use crate::linsolve::{Factor, SingularTangent};
@@ -128,7 +129,17 @@ pub fn solve(
     let mut rn = norm_inf(&ev.residual);
     let mut r2 = norm2(&ev.residual);
     for it in 0..=opts.max_iterations {
-        if rn <= tol {
+        // Round-off floor of the residual: entry i sums terms of size (|K| |u|)_i, so below
+        // ~64 eps (|K| |u|)_i no iteration can reduce it (slender beams: EA / h >> loads).
+        let at_floor = it > 0
+            && ev.tangent.as_ref().is_some_and(|k| {
+                let f = k.abs_mul_vec(&u);
+                ev.residual
+                    .iter()
+                    .zip(&f)
+                    .all(|(r, fi)| r.abs() <= tol + 64.0 * f64::EPSILON * fi)
+            });
+        if rn <= tol || at_floor {
             return Ok(Equilibrium {
                 u,
                 p,
