@@ -64,28 +64,27 @@ fn load_displacement(area: &DrawingArea<SVGBackend, Shift>, r: &PathResult) -> D
         ("tip axial displacement u(L)/L", |x| x.tip_x),
         ("end shortening (u(0) - u(L))/L", |x| x.end_shortening),
     ];
-    // Only the measures that move (a pinned column's tip has v(L) = 0, ...).
-    let span = |g: Get| {
-        let (lo, hi) = bounds(r.records.iter().map(g));
-        hi - lo
+    // The measures that tell the story: the tip if it moves sideways (cantilever), else the
+    // midspan deflection and the end shortening (columns, beams).
+    let moving = |g: Get| r.records.iter().map(|x| g(x).abs()).fold(0.0, f64::max) > 1e-9;
+    let curves: Vec<(&str, Get)> = if moving(all[1].1) {
+        vec![all[1], all[2]]
+    } else {
+        vec![all[0], all[3]]
     };
-    let biggest = all.iter().map(|(_, g)| span(*g)).fold(0.0, f64::max);
-    let curves: Vec<(&str, Get)> = all
-        .iter()
-        .copied()
-        .filter(|(_, g)| {
-            let (lo, hi) = bounds(r.records.iter().map(*g));
-            let moving = r.records.iter().map(|x| g(x).abs()).fold(0.0, f64::max) > 1e-9;
-            moving && hi - lo > 1e-3 * biggest
-        })
-        .collect();
     let (x0, x1) = bounds(
         curves
             .iter()
             .flat_map(|(_, g)| r.records.iter().map(*g))
             .chain([0.0]),
     );
-    let (y0, y1) = bounds(r.records.iter().map(|x| x.load_ei).chain([0.0]));
+    let from_zero = r.kind == "path";
+    let (y0, y1) = bounds(
+        r.records
+            .iter()
+            .map(|x| x.load_ei)
+            .chain(from_zero.then_some(0.0)),
+    );
     let mut chart = ChartBuilder::on(area)
         .caption(
             format!("{} {}, L/H = {}", r.law, r.kind, r.slenderness),
@@ -145,7 +144,15 @@ fn load_displacement(area: &DrawingArea<SVGBackend, Shift>, r: &PathResult) -> D
             .draw_series(specials.iter().map(|&(x, y, s)| {
                 EmptyElement::at((x, y))
                     + Circle::new((0, 0), 6, BLACK.stroke_width(2))
-                    + Text::new(s.replace('_', " "), (8, -14), ("sans-serif", 13))
+                    + Text::new(
+                        if i == 0 {
+                            s.replace('_', " ")
+                        } else {
+                            String::new()
+                        },
+                        (8, -14),
+                        ("sans-serif", 13),
+                    )
             }))
             .map_err(err)?;
     }
@@ -206,11 +213,15 @@ fn shapes(area: &DrawingArea<SVGBackend, Shift>, r: &PathResult) -> DrawResult<(
                 c.stroke_width(2),
             ))
             .map_err(err)?
-            .label(format!("step {}: load {:.4}", sh.step, sh.load_ei))
+            .label(format!(
+                "step {}: load F L^2/EI = {:.3}",
+                sh.step, sh.load_ei
+            ))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2)));
     }
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 12))
@@ -310,75 +321,81 @@ pub fn sweep_plot(
     let log_y = log_y && pts().all(|(_, y)| y > 0.0);
     let root = SVGBackend::new(file, (900, 600)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let range = |v: Vec<f64>, log: bool| {
-        if log {
-            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let (lo, hi) = if hi > lo {
-                (lo, hi)
+    // Log axes are drawn as linear axes of log10 with labels 10^v (readable ticks on any
+    // range, also within one decade).
+    let tx = |x: f64| if log_x { x.log10() } else { x };
+    let ty = |y: f64| if log_y { y.log10() } else { y };
+    let (x0, x1) = bounds(pts().map(|p| tx(p.0)));
+    let (y0, y1) = bounds(pts().map(|p| ty(p.1)));
+    let label = |log: bool| {
+        move |v: &f64| {
+            let x = if log { 10f64.powf(*v) } else { *v };
+            let digits = if x.abs() >= 1.0 { 3 } else { 2 };
+            let e = x.abs().log10().floor() as i32;
+            let r = 10f64.powi(e - digits + 1);
+            let y = (x / r).round() * r;
+            if y != 0.0 && (y.abs() < 1e-3 || y.abs() >= 1e5) {
+                format!("{y:.1e}")
             } else {
-                (lo / 2.0, hi * 2.0)
-            };
-            let f = (hi / lo).powf(0.04);
-            (lo / f, hi * f)
-        } else {
-            bounds(v.into_iter())
+                format!("{}", (y * 1e9).round() / 1e9)
+            }
         }
     };
-    let (x0, x1) = range(pts().map(|p| p.0).collect(), log_x);
-    let (y0, y1) = range(pts().map(|p| p.1).collect(), log_y);
-    macro_rules! draw {
-        ($xr:expr, $yr:expr) => {{
-            let mut chart = ChartBuilder::on(&root)
-                .caption(title, ("sans-serif", 20))
-                .margin(14)
-                .x_label_area_size(46)
-                .y_label_area_size(76)
-                .build_cartesian_2d($xr, $yr)
-                .map_err(err)?;
+    let (fx, fy) = (label(log_x), label(log_y));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(14)
+        .x_label_area_size(46)
+        .y_label_area_size(76)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_labels(12)
+        .y_labels(10)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .x_desc(if log_x {
+            format!("{x_desc}, log scale")
+        } else {
+            x_desc.to_string()
+        })
+        .y_desc(if log_y {
+            format!("{y_desc}, log scale")
+        } else {
+            y_desc.to_string()
+        })
+        .draw()
+        .map_err(err)?;
+    for (i, s) in series.iter().enumerate() {
+        let c = colour(i);
+        let p: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .map(|(x, y)| (tx(x), ty(y)))
+            .collect();
+        let anno = if s.dashed {
+            chart.draw_series(DashedLineSeries::new(p.clone(), 7, 4, c.stroke_width(2)))
+        } else {
+            chart.draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
+        }
+        .map_err(err)?;
+        anno.label(s.name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2)));
+        if p.len() <= 40 {
             chart
-                .configure_mesh()
-                .x_desc(x_desc)
-                .y_desc(y_desc)
-                .draw()
+                .draw_series(p.iter().map(|&q| Circle::new(q, 3, c.filled())))
                 .map_err(err)?;
-            for (i, s) in series.iter().enumerate() {
-                let c = colour(i);
-                let p: Vec<(f64, f64)> = s
-                    .points
-                    .iter()
-                    .copied()
-                    .filter(|(x, y)| x.is_finite() && y.is_finite())
-                    .collect();
-                let anno = if s.dashed {
-                    chart.draw_series(DashedLineSeries::new(p.clone(), 7, 4, c.stroke_width(2)))
-                } else {
-                    chart.draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
-                }
-                .map_err(err)?;
-                anno.label(s.name.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2))
-                });
-                if p.len() <= 40 {
-                    chart
-                        .draw_series(p.iter().map(|&q| Circle::new(q, 3, c.filled())))
-                        .map_err(err)?;
-                }
-            }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(err)?;
-        }};
+        }
     }
-    match (log_x, log_y) {
-        (true, true) => draw!((x0..x1).log_scale(), (y0..y1).log_scale()),
-        (true, false) => draw!((x0..x1).log_scale(), y0..y1),
-        (false, true) => draw!(x0..x1, (y0..y1).log_scale()),
-        (false, false) => draw!(x0..x1, y0..y1),
-    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
     root.present().map_err(err)
 }

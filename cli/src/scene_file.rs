@@ -396,6 +396,34 @@ fn check_keys(t: &toml::Table, path: &str, shown: &str) -> Result<(), SceneFileE
     Ok(())
 }
 
+/// The dotted key whose value starts at byte `pos` (`[table]` header + `key =`), if simple.
+fn key_at(text: &str, pos: usize) -> Option<String> {
+    let before = text.get(..pos)?;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let line = text.get(line_start..)?.lines().next()?;
+    let key = line.split_once('=')?.0.trim();
+    if key.is_empty() || key.starts_with('[') {
+        return None;
+    }
+    let header = before[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|h| h.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    Some(match header {
+        Some(h) if h == "load" => {
+            let n = before[..line_start]
+                .lines()
+                .filter(|l| l.trim() == "[[load]]")
+                .count();
+            format!("load[{}].{key}", n.saturating_sub(1))
+        }
+        Some(h) => format!("{h}.{key}"),
+        None => key.to_string(),
+    })
+}
+
 impl SceneFile {
     /// Parses a scene from TOML text: unknown keys and wrong types are errors naming the key.
     /// The scene is not validated: see [`SceneFile::plan`] (which [`SceneFile::run`] calls).
@@ -403,7 +431,13 @@ impl SceneFile {
         let table: toml::Table =
             toml::from_str(text).map_err(|e| SceneFileError::Parse(e.to_string()))?;
         check_keys(&table, "", "")?;
-        toml::from_str(text).map_err(|e| SceneFileError::Parse(e.to_string()))
+        toml::from_str(text).map_err(|e| {
+            let key = e.span().and_then(|sp| key_at(text, sp.start));
+            SceneFileError::Parse(match key {
+                Some(k) => format!("{k}: {e}"),
+                None => e.to_string(),
+            })
+        })
     }
 
     /// Parses a scene from a TOML table (as [`SceneFile::from_toml`]).
