@@ -8,6 +8,10 @@
 pub mod continuation;
 pub mod critical;
 pub mod linear_buckling;
+pub mod tradeoff;
 
 #[cfg(test)]
 mod critical_tests;
+
+#[cfg(test)]
+mod tradeoff_tests;
