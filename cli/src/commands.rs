@@ -489,13 +489,14 @@ fn sweep_plot(
             "error: --plot: a sweep plot needs a numeric --vary key for the x axis".to_string(),
         ))?;
     let col = |n: &str| columns.iter().position(|c| c == n);
-    let (yj, y_desc) = match col("critical_load") {
+    let (yj, y_desc, critical) = match col("critical_load") {
         Some(j) if rows.iter().any(|r| r[j].is_number()) => {
-            (j, "critical load p (P/(mu B H), or q L/(mu B H)) (-)")
+            (j, "critical load p (P/(mu B H), or q L/(mu B H)) (-)", true)
         }
         _ => (
             col("peak_load_ei").ok_or((1, "error: --plot: nothing to plot".to_string()))?,
             "largest load on the path F L^2/EI (-)",
+            false,
         ),
     };
     let mut series: Vec<Series> = Vec::new();
@@ -532,12 +533,20 @@ fn sweep_plot(
     let log = vary[xj].key == "beam.slenderness";
     plot::sweep_plot(
         file,
-        &format!("sweep of {name}"),
+        &format!(
+            "{} against {}: {name}",
+            if critical {
+                "critical load"
+            } else {
+                "largest load"
+            },
+            vary[xj].key
+        ),
         &format!("{} (-)", vary[xj].key),
         y_desc,
         &series,
         log,
-        log,
+        log && critical,
     )
     .map_err(|e| (1, format!("error: {e}")))?;
     eprintln!("wrote {}", file.display());

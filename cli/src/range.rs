@@ -64,7 +64,7 @@ pub fn parse_slenderness_spec(s: &str) -> Result<Slenderness, String> {
 pub fn spaced(start: f64, stop: f64, count: usize, log: bool) -> Vec<f64> {
     (0..count)
         .map(|i| {
-            if count == 1 {
+            if count == 1 || i == 0 {
                 return start;
             }
             let f = i as f64 / (count - 1) as f64;

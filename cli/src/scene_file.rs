@@ -990,7 +990,9 @@ impl SceneFile {
                 return Err(invalid("beam.law", "\"slab\"", "the exact slab has closed-form critical loads only: use analysis.kind = \"critical\" on a closed-form column, or a beam law"));
             }
             Model::Slab => None,
-            Model::Law(LawKind::Euler) if discrete => {
+            // A closed-form critical load needs no discretisation.
+            Model::Law(_) if !discrete => None,
+            Model::Law(LawKind::Euler) => {
                 return Err(invalid("beam.law", format!("\"{}\"", self.beam.law), "the inextensible Euler law has closed-form critical loads only; for a discrete analysis use \"linear-unshearable\" (EA = 4 mu B H), which differs by O((H/L)^2)"));
             }
             Model::Law(law) => {

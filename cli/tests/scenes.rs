@@ -492,6 +492,17 @@ fn default_scene_is_the_pinned_example() {
         SceneFile::from_toml(&std::fs::read_to_string(example("pinned-critical.toml")).unwrap())
             .unwrap();
     assert_eq!(scene.analysis.kind, "critical");
+    // Euler has closed forms only: fine for the analytic critical load.
+    let text = std::fs::read_to_string(example("pinned-critical.toml")).unwrap();
+    let RunResult::Critical(c) = SceneFile::from_toml(&text.replace("timoshenko", "euler"))
+        .unwrap()
+        .run()
+        .unwrap()
+    else {
+        panic!("critical expected")
+    };
+    let e = closed_form(LawKind::Euler, ColumnSupports::Pinned, 10.0, 1).unwrap();
+    assert_eq!(c.points[0].load, e.load);
     // Every example parses and validates.
     for ex in std::fs::read_dir(format!("{}/../examples", env!("CARGO_MANIFEST_DIR"))).unwrap() {
         let p = ex.unwrap().path();
