@@ -21,12 +21,16 @@
 //!
 //! Branch switching ([`switching`]): at a simple branch point along the null vector of `K`,
 //! both directions of a pitchfork; from the straight state of a column onto mode `n`.
+//!
+//! Two-parameter continuation ([`two_parameter`]): the critical load of a column traced in
+//! the slenderness, `p_cr(L/H)`, with the existence thresholds as typed ends.
 
 pub mod events;
 pub mod measure;
 pub mod options;
 pub mod palc;
 pub mod switching;
+pub mod two_parameter;
 
 pub use measure::{axial_force_mid, load_ei, measures, Measures};
 pub use options::{
@@ -35,6 +39,10 @@ pub use options::{
 pub use palc::{Branch, Continuation, ContinuationError, Tangent};
 pub use switching::{
     fundamental_critical_state, switch_at, switch_from_critical, CriticalState, SwitchError,
+};
+pub use two_parameter::{
+    critical_curve, critical_curve_with, CriticalCurve, CurveError, CurveFailure, CurveOptions,
+    CurveOptionsError, CurvePoint, CurveSpecial, CurveStop, SlendernessDirection,
 };
 
 use softbeam_incremental::linsolve::SingularTangent;
