@@ -500,6 +500,12 @@ impl<'a> Continuation<'a> {
     }
 
     fn fail(&mut self, ds: f64, fail: StepFailure) {
+        let fail = match fail {
+            StepFailure::Discontinuous => crushed_section(self.disc, &self.base.u)
+                .map(StepFailure::LawLimit)
+                .unwrap_or(StepFailure::Discontinuous),
+            f => f,
+        };
         if let StepFailure::LawLimit(e) = &fail {
             let b = &self.base;
             self.specials.push(SpecialPoint {
@@ -545,6 +551,30 @@ impl Iterator for Continuation<'_> {
             self.advance();
         }
     }
+}
+
+/// Stretch below which a tangent reversal at the smallest step is the law's domain edge.
+const CRUSHED_STRETCH: f64 = 1e-2;
+
+/// For unshearable elements `a = |x0'|`, so a path that drives a section's stretch to zero
+/// shows as a reversal of the centreline tangent ([`StepFailure::Discontinuous`]) rather than
+/// as an evaluation error: at the smallest step this is the law's domain edge `a > 0`. Returns
+/// it as the [`EvalError`] the shearable elements would give (`a = 0` at the Gauss point of
+/// smallest stretch), when that stretch is below [`CRUSHED_STRETCH`].
+fn crushed_section(disc: &Discretisation, u: &[f64]) -> Option<EvalError> {
+    let (x, e) = disc
+        .strains(u)
+        .into_iter()
+        .min_by(|a, b| a.1.a().total_cmp(&b.1.a()))?;
+    if e.a() >= CRUSHED_STRETCH {
+        return None;
+    }
+    let ne = disc.scene().resolution.elements.max(1);
+    Some(EvalError {
+        element: ((x * ne as f64) as usize).min(ne - 1),
+        x,
+        limit: softbeam_model::LawLimit::NonPositiveStretch { a: 0.0 },
+    })
 }
 
 /// The bordered tangent at `u` (factor of `K(u, p)` given), oriented along `border`.
