@@ -363,3 +363,51 @@ fn short_cantilevers_reach_the_truncated_capacity_and_continue() {
         println!("{r}");
     }
 }
+
+#[test]
+fn dense_eigenvalues_confirm_the_index_on_more_branches() {
+    // Extends `continuation_api::stable_points_have_positive_definite_tangents` (vertical
+    // cantilever, Timoshenko column at L/H = 5) to the inclined cantilever through its capacity
+    // fold (Timoshenko, L/H = 5) and the EB post-buckling branch at L/H = 5 (Hermite): at every
+    // regular point the number of negative dense eigenvalues (faer) equals the LDL^T index.
+    let c = 0.5f64.sqrt();
+    let d1 = cantilever(LawKind::Timoshenko, 5.0, 6, [-c, -c]);
+    let b1 = trace(&d1, 60);
+    let d2 = Discretisation::new(&Scene::column(
+        LawKind::EulerBernoulli,
+        5.0,
+        ColumnSupports::Pinned,
+        Resolution {
+            elements: 6,
+            order: 2,
+        },
+    ))
+    .unwrap();
+    let crit = fundamental_critical_state(&d2, 1).unwrap();
+    let b2 = switch_from_critical(
+        &d2,
+        &crit,
+        1.0,
+        ContinuationOptions {
+            max_points: 30,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .run();
+    let mut seen = [0usize; 2];
+    for (d, br) in [(&d1, &b1), (&d2, &b2)] {
+        for pt in br.points.iter().skip(1).filter(|p| p.special.is_none()) {
+            let lin = Linearisation::at(d, &pt.u, pt.p).unwrap();
+            let ev = lin
+                .tangent
+                .to_dense()
+                .self_adjoint_eigenvalues(faer::Side::Lower)
+                .unwrap();
+            let idx = pt.stability_index.unwrap();
+            assert_eq!(ev.iter().filter(|v| **v < 0.0).count(), idx, "p = {}", pt.p);
+            seen[idx.min(1)] += 1;
+        }
+    }
+    assert!(seen[0] > 5 && seen[1] > 5, "{seen:?}");
+}
