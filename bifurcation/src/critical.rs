@@ -26,7 +26,7 @@ use softbeam_incremental::{
 use std::cell::RefCell;
 use thiserror::Error;
 
-use crate::linear_buckling::{linear_buckling, LinearBucklingError};
+use crate::linear_buckling::{linear_buckling_to, LinearBucklingError};
 
 /// Options of the critical-load search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -162,6 +162,8 @@ struct Ctx<'a> {
     d: &'a Discretisation,
     opts: CriticalOptions,
     stats: RefCell<Stats>,
+    /// The last eigenvector of the test function: the start of the next subspace iteration.
+    last_mode: RefCell<Option<Vec<f64>>>,
 }
 
 impl Ctx<'_> {
@@ -196,14 +198,17 @@ pub fn critical_points(
         d,
         opts: *opts,
         stats: RefCell::new(Stats::default()),
+        last_mode: RefCell::new(None),
     };
-    let linear = linear_buckling(d, 1).ok().map(|m| m[0].p);
+    // The linearised estimate only sets the load steps: 1e-4 is plenty.
+    let linear_result = linear_buckling_to(d, 1, 1e-4);
+    let linear = linear_result.as_ref().ok().map(|m| m[0].p);
     let step0 = match (opts.initial_step, linear) {
         (Some(s), _) => s,
         (None, Some(l)) => l / 8.0,
         (None, None) => {
             return Err(CriticalError::NoScale(
-                linear_buckling(d, 1)
+                linear_result
                     .err()
                     .unwrap_or(LinearBucklingError::NoBuckling),
             ))
@@ -391,12 +396,18 @@ fn tau(ctx: &Ctx<'_>, lo: &PathState, hi: &PathState, p: f64) -> Result<f64, Cri
         })?;
     let lin = Linearisation::at(ctx.d, &s.u, p)
         .map_err(|source| CriticalError::Linearisation { p, source })?;
+    // The Rayleigh quotient is second-order in the eigenvector's error, so a residual of
+    // 1e-9 ||K|| is plenty; the previous evaluation's vector starts the iteration.
+    let start = ctx.last_mode.borrow().clone();
     let e = lin
-        .eigenpairs_near_zero(1, 1e-13, None)
+        .eigenpairs_near_zero(1, 1e-9, start.as_deref())
         .map_err(|e| CriticalError::Linearisation {
             p,
             source: LinearisationError::Singular(e),
         })?;
+    if let Some(first) = e.first() {
+        *ctx.last_mode.borrow_mut() = Some(first.vector.clone());
+    }
     let v = e
         .first()
         .map(|e| &e.vector)

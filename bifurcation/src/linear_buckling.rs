@@ -66,6 +66,16 @@ pub fn linear_buckling(
     d: &Discretisation,
     count: usize,
 ) -> Result<Vec<LinearBucklingMode>, LinearBucklingError> {
+    linear_buckling_to(d, count, 1e-11)
+}
+
+/// [`linear_buckling`] to a relative tolerance `rtol` on the loads (the change of the Ritz
+/// values between sweeps); a loose `rtol` gives a cheap estimate (e.g. a load scale).
+pub fn linear_buckling_to(
+    d: &Discretisation,
+    count: usize,
+    rtol: f64,
+) -> Result<Vec<LinearBucklingMode>, LinearBucklingError> {
     let n = d.ndof();
     let zero = vec![0.0; n];
     let k0 = tangent(d, &zero, 0.0)?;
@@ -121,10 +131,12 @@ pub fn linear_buckling(
                 .collect::<Result<_, _>>()?;
             // K0-orthonormalise (twice); a vector that vanishes (a direction -KG does not see) is
             // replaced by a fresh one, so the Ritz basis keeps full rank.
+            // ky[k] = K0 y[k] of the vectors already done: one K0 product per vector.
+            let mut ky: Vec<Vec<f64>> = Vec::with_capacity(m);
             for j in 0..m {
                 for _ in 0..2 {
                     for k in 0..j {
-                        let c = k0_inner(&y[j], &y[k]);
+                        let c = dot(&y[j], &ky[k]);
                         let (a, b) = y.split_at_mut(j);
                         for (bi, ai) in b[0].iter_mut().zip(&a[k]) {
                             *bi -= c * ai;
@@ -142,6 +154,7 @@ pub fn linear_buckling(
                 } else {
                     y[j].iter_mut().for_each(|v| *v /= nrm);
                 }
+                ky.push(k0.mul_vec(&y[j]));
             }
             let ay: Vec<Vec<f64>> = y.iter().map(|v| neg_kg(v)).collect();
             let a = DMatrix::from_fn(m, m, |i, j| 0.5 * (dot(&y[i], &ay[j]) + dot(&y[j], &ay[i])));
@@ -167,7 +180,7 @@ pub fn linear_buckling(
                 })
                 .collect();
             let done = (0..count.min(m))
-                .all(|i| (new_mus[i] - mus[i]).abs() <= 1e-13 * new_mus[i].abs().max(1e-300));
+                .all(|i| (new_mus[i] - mus[i]).abs() <= rtol * new_mus[i].abs().max(1e-300));
             mus = new_mus;
             if done && sweep > 2 {
                 break;
