@@ -394,8 +394,12 @@ fn tau(ctx: &Ctx<'_>, lo: &PathState, hi: &PathState, p: f64) -> Result<f64, Cri
             source,
             found: Vec::new(),
         })?;
-    let lin = Linearisation::at(ctx.d, &s.u, p)
-        .map_err(|source| CriticalError::Linearisation { p, source })?;
+    let lin = match Linearisation::at(ctx.d, &s.u, p) {
+        Ok(l) => l,
+        // Exactly singular to working precision: p is the critical load itself.
+        Err(LinearisationError::Singular(_)) => return Ok(0.0),
+        Err(source) => return Err(CriticalError::Linearisation { p, source }),
+    };
     // The Rayleigh quotient is second-order in the eigenvector's error, so a residual of
     // 1e-9 ||K|| is plenty; the previous evaluation's vector starts the iteration.
     let start = ctx.last_mode.borrow().clone();

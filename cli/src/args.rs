@@ -123,6 +123,16 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     }
 }
 
+/// Parses a relative tolerance: finite and > 0.
+pub fn parse_tolerance(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!(
+            "`{s}`: the tolerance must be a finite number > 0 (relative, e.g. 1e-3)"
+        )),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -124,14 +124,18 @@ fn critical_table(c: &CriticalResult) -> String {
     );
     for p in &c.points {
         s += &format!(
-            "mode {}           load p = {:.10e}  (F L^2/EI = {:.10})  stretch {}  {}{}\n",
+            "mode {}           load p = {:.10e}  (F L^2/EI = {:.10})  stretch {}  {}{}{}\n",
             p.mode,
             p.load,
             p.load_ei,
             opt(p.stretch),
             p.kind,
             p.force_si
-                .map_or_else(String::new, |f| format!("  ({f:.6e} N)"))
+                .map_or_else(String::new, |f| format!("  ({f:.6e} N)")),
+            p.model_error.map_or_else(String::new, |e| format!(
+                "  model error vs exact slab {:+.3}%",
+                100.0 * e
+            ))
         );
     }
     s + &format!("outcome          {}\n", c.outcome)
@@ -550,5 +554,32 @@ fn sweep_plot(
     )
     .map_err(|e| (1, format!("error: {e}")))?;
     eprintln!("wrote {}", file.display());
+    Ok(())
+}
+
+/// `softbeam bench`.
+pub fn bench(
+    quick: bool,
+    tolerance: Option<f64>,
+    repeats: usize,
+    format: crate::BenchFormat,
+    out: Option<&Path>,
+    plot_file: Option<&Path>,
+) -> CmdResult {
+    let reports = softbeam_cli::bench::run(quick, tolerance, repeats);
+    let text = match format {
+        crate::BenchFormat::Table => softbeam_cli::bench::table(&reports),
+        crate::BenchFormat::Csv => softbeam_cli::bench::csv(&reports),
+    };
+    match out {
+        Some(p) => {
+            let mut f = create(p, "--out")?;
+            f.write_all(text.as_bytes()).map_err(io_err)?;
+        }
+        None => print!("{text}"),
+    }
+    if let Some(p) = plot_file {
+        softbeam_cli::bench::plot(p, &reports).map_err(|e| (1, e))?;
+    }
     Ok(())
 }

@@ -24,6 +24,7 @@
 //! ```
 
 pub mod args;
+pub mod bench;
 pub mod output;
 pub mod plot;
 pub mod range;

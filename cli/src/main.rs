@@ -46,6 +46,15 @@ pub enum RowFormat {
     Jsonl,
 }
 
+/// Output of `bench`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BenchFormat {
+    /// Pareto fronts, human-readable.
+    Table,
+    /// Every run, CSV.
+    Csv,
+}
+
 /// How `critical` computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum CriticalMethod {
@@ -118,6 +127,31 @@ enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// The speed-accuracy trade: every law and resolution on representative scenes, timed and
+    /// compared with the converged result and a reference; the Pareto front.
+    #[command(
+        after_help = "Examples:\n  softbeam bench --quick\n  softbeam bench --tolerance 1e-3 --plot pareto.svg\n  softbeam bench --format csv --out tradeoff.csv\n\nCases: critical load pinned L/H = 5 and 20; cantilever tip load F L^2/EI = 5 (L/H = 20);\npinned post-buckling to theta0 = 90 deg (L/H = 20). Reference: the exact slab for critical\nloads, the finest exact-thickness Timoshenko run otherwise. --tolerance T prints the law and\nresolution the rule picks: model and discretisation error each within T/2, fewest unknowns."
+    )]
+    Bench {
+        /// Fewer resolutions (4, 8, 16 quadratic elements) for a quick look
+        #[arg(long)]
+        quick: bool,
+        /// Also pick the cheapest law and resolution meeting this relative tolerance (> 0)
+        #[arg(long, allow_hyphen_values = true, value_parser = args::parse_tolerance)]
+        tolerance: Option<f64>,
+        /// Timing repeats per run (best of), 1..=20
+        #[arg(long, default_value = "3", value_parser = clap::value_parser!(u32).range(1..=20))]
+        repeats: u32,
+        /// table (Pareto fronts) | csv (every run)
+        #[arg(long, value_enum, default_value = "table")]
+        format: BenchFormat,
+        /// Output file (default: standard output)
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also draw error vs time to this SVG file
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
     /// Sweep a scene over any of its keys, or the closed-form models over L/H.
     #[command(
         after_help = "Examples:\n  softbeam sweep examples/pinned-critical.toml --vary beam.law=eb,timoshenko,linear --vary beam.slenderness=2:100:50:log --out sweep.csv --plot sweep.svg\n  softbeam sweep --default --vary beam.slenderness=2:100:10000:log --out big.csv\n  softbeam sweep examples/pinned-post-buckling.toml --vary beam.slenderness=5:20:4 --format jsonl --out post.jsonl --shard 1/2\n  softbeam sweep --model euler,eb,timoshenko,linear,slab --bc pinned --slenderness 2:100:50:log --out sweep.csv\n\nVALUES: a list a,b,c | START:STOP:COUNT | START:STOP:COUNT:log; the cartesian product of all\n--vary options, first one slowest. Keys are dotted scene paths (beam.law, resolution.elements,\nload.0.scale, ...). Rows are written as they complete, in order; --resume skips rows already in\n--out; --shard K/N keeps the points with index % N == K - 1. A failed point is a row with its\nerror. The built-in default scene (--default, or no SCENE and no --model) is\nexamples/pinned-critical.toml."
@@ -187,6 +221,21 @@ fn dispatch(cli: Cli) -> Result<(), (u8, String)> {
             format,
             plot,
         } => commands::run(&scene, format, plot.as_deref()),
+        Command::Bench {
+            quick,
+            tolerance,
+            repeats,
+            format,
+            out,
+            plot,
+        } => commands::bench(
+            quick,
+            tolerance,
+            repeats as usize,
+            format,
+            out.as_deref(),
+            plot.as_deref(),
+        ),
         Command::Trace {
             scene,
             format,

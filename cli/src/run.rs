@@ -53,6 +53,10 @@ pub struct CriticalValue {
     pub kind: &'static str,
     /// Force (N; N/m... times L for distributed loads: `p mu B H`) when SI values are given.
     pub force_si: Option<f64>,
+    /// Model-error estimate: `P / P_slab - 1` against the exact plane-strain slab (spec Sec. 9)
+    /// at this L/H and mode, where the scene is a column with a slab analogue (pinned: lubricated
+    /// slab; clamped, symmetric modes: sliding-clamp slab; cantilever: mirror analogue).
+    pub model_error: Option<f64>,
     /// Discrete only: the mode shape, `(X/L, v/max|v|)` at 41 points.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub shape: Option<Vec<[f64; 2]>>,
@@ -211,6 +215,19 @@ impl Plan {
         }
     }
 
+    /// `P / P_slab - 1` for a column scene with a slab analogue (`None` otherwise, and for the
+    /// slab itself). `load` is `P / (mu B H)`.
+    fn model_error(&self, load: f64, mode: u32) -> Option<f64> {
+        if self.model == Model::Slab {
+            return None;
+        }
+        let (bc, _) = self.column?;
+        slab_critical(bc, self.slenderness, mode)
+            .ok()
+            .map(|c| load / c.load - 1.0)
+            .filter(|e| e.is_finite())
+    }
+
     fn critical_analytic(
         &self,
         mode: u32,
@@ -248,6 +265,7 @@ impl Plan {
                         strain: Some(c.strain).filter(|x| x.is_finite()),
                         kind: "bifurcation",
                         force_si: self.units.map(|u| p * u.force),
+                        model_error: self.model_error(c.load, n),
                         shape: None,
                     });
                 }
@@ -335,12 +353,15 @@ impl Plan {
                     load: c.p,
                     load_ei: self.load_ei(c.p),
                     stretch: Some(c.stretch_mid).filter(|x| x.is_finite()),
-                    strain: Some(1.0 - c.stretch_mid).filter(|x| x.is_finite()),
+                    strain: Some(c.strain_mid).filter(|x| x.is_finite()),
                     kind: match c.kind {
                         CriticalKind::Bifurcation => "bifurcation",
                         CriticalKind::LimitPoint => "limit-point",
                     },
                     force_si: self.units.map(|u| c.p * u.force),
+                    model_error: self
+                        .column
+                        .and_then(|(_, scale)| self.model_error(c.p * scale, (i + 1) as u32)),
                     shape: Some(shape),
                 }
             })

@@ -88,11 +88,25 @@ impl Linearisation {
         }
         orthonormalise(&mut x);
         let knorm = self.tangent.max_abs().max(1e-300);
+        // At an exactly singular K (to working precision) shift-invert about zero cannot solve:
+        // iterate with K + delta I, delta = 1e-12 |K|_max, instead (same eigenvectors; the
+        // Rayleigh-Ritz values below use K itself).
+        let probe = vec![1.0; n];
+        let shifted = if self.factor.solve(&probe).is_err() {
+            let mut k = self.tangent.clone();
+            for i in 0..n {
+                k.add(i, i, 1e-12 * knorm);
+            }
+            Some(Factor::new(&k)?)
+        } else {
+            None
+        };
+        let factor = shifted.as_ref().unwrap_or(&self.factor);
         let mut pairs = Vec::new();
         for _sweep in 0..300 {
             let mut y = Vec::with_capacity(m);
             for v in &x {
-                y.push(self.factor.solve(v)?);
+                y.push(factor.solve(v)?);
             }
             orthonormalise(&mut y);
             // Rayleigh-Ritz on span(y): H = Y^T K Y.

@@ -1,0 +1,254 @@
+//! `softbeam bench`: the speed-accuracy trade on the representative scenes of issue 6, as a
+//! table with the Pareto front marked, an optional SVG of error against time, and the law and
+//! resolution that the `--tolerance` rule picks (`softbeam_bifurcation::tradeoff`).
+
+use crate::plot::colour;
+use plotters::prelude::*;
+use softbeam_bifurcation::tradeoff::{choose, study, Case, Choice, Row, LAW_COST_ORDER};
+use softbeam_incremental::Resolution;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The representative cases: critical load pinned at L/H = 5 and 20, cantilever tip load
+/// F L^2/EI = 5 at L/H = 20, pinned post-buckling to theta0 = 90 degrees at L/H = 20.
+pub fn cases() -> Vec<Case> {
+    vec![
+        Case::CriticalPinned { slenderness: 5.0 },
+        Case::CriticalPinned { slenderness: 20.0 },
+        Case::CantileverTip {
+            slenderness: 20.0,
+            load_ei: 5.0,
+        },
+        Case::PostBuckling {
+            slenderness: 20.0,
+            theta0_deg: 90.0,
+        },
+    ]
+}
+
+/// Resolutions of the study: elements x Lagrange degree (Hermite elements ignore the degree,
+/// so unshearable laws are run once per element count).
+pub fn resolutions(quick: bool) -> Vec<Resolution> {
+    let (elements, orders): (&[usize], &[usize]) = if quick {
+        (&[4, 8, 16], &[2])
+    } else {
+        (&[4, 8, 16, 32, 64], &[1, 2, 3])
+    };
+    elements
+        .iter()
+        .flat_map(|&e| {
+            orders.iter().map(move |&o| Resolution {
+                elements: e,
+                order: o,
+            })
+        })
+        .collect()
+}
+
+/// One case's study and choice.
+pub struct CaseReport {
+    /// The case.
+    pub case: Case,
+    /// Its rows.
+    pub rows: Vec<Row>,
+    /// Failed runs, as messages.
+    pub failures: Vec<String>,
+    /// The `--tolerance` choice, if asked.
+    pub choice: Option<Option<Choice>>,
+}
+
+/// Runs the study (each run timed as the best of `repeats`).
+pub fn run(quick: bool, tolerance: Option<f64>, repeats: usize) -> Vec<CaseReport> {
+    let rs = resolutions(quick);
+    cases()
+        .into_iter()
+        .map(|case| {
+            let mut rows = Vec::new();
+            let mut failures = Vec::new();
+            for law in LAW_COST_ORDER {
+                // Hermite elements ignore the degree: one run per element count.
+                let law_rs: Vec<Resolution> =
+                    if law.law().shear() == softbeam_model::Constraint::Fixed {
+                        let mut v: Vec<Resolution> = rs
+                            .iter()
+                            .map(|r| Resolution {
+                                elements: r.elements,
+                                order: 2,
+                            })
+                            .collect();
+                        v.dedup();
+                        v
+                    } else {
+                        rs.clone()
+                    };
+                let (r, f) = study(&case, &[law], &law_rs, repeats);
+                rows.extend(r);
+                failures.extend(f.into_iter().map(|e| e.to_string()));
+            }
+            softbeam_bifurcation::tradeoff::mark_pareto(&mut rows);
+            let choice = tolerance.map(|t| choose(&case, t, &LAW_COST_ORDER, &rs).ok().flatten());
+            CaseReport {
+                case,
+                rows,
+                failures,
+                choice,
+            }
+        })
+        .collect()
+}
+
+/// The CSV table (one row per run).
+pub fn csv(reports: &[CaseReport]) -> String {
+    let mut s = String::from(
+        "case,law,elements,order,unknowns,time_ms,value,error_converged,error_reference,pareto\n",
+    );
+    for r in reports {
+        for row in &r.rows {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{:.4},{:.12e},{:.3e},{:.3e},{}",
+                r.case.label(),
+                row.run.law,
+                row.run.resolution.elements,
+                row.run.resolution.order,
+                row.run.unknowns,
+                1e3 * row.run.seconds,
+                row.run.value,
+                row.error_converged,
+                row.error_reference,
+                row.pareto
+            );
+        }
+    }
+    s
+}
+
+/// A readable table: the Pareto front of every case, then the `--tolerance` choices.
+pub fn table(reports: &[CaseReport]) -> String {
+    let mut s = String::new();
+    for r in reports {
+        let _ = writeln!(
+            s,
+            "{} — Pareto front (time vs error against the reference)",
+            r.case.label()
+        );
+        let _ = writeln!(
+            s,
+            "  {:<20} {:>8} {:>5} {:>8} {:>10} {:>12} {:>12}",
+            "law", "elements", "order", "unknowns", "time (ms)", "err (conv.)", "err (ref.)"
+        );
+        let mut front: Vec<&Row> = r.rows.iter().filter(|x| x.pareto).collect();
+        front.sort_by(|a, b| a.run.seconds.total_cmp(&b.run.seconds));
+        for row in front {
+            let _ = writeln!(
+                s,
+                "  {:<20} {:>8} {:>5} {:>8} {:>10.3} {:>12.2e} {:>12.2e}",
+                row.run.law.name(),
+                row.run.resolution.elements,
+                row.run.resolution.order,
+                row.run.unknowns,
+                1e3 * row.run.seconds,
+                row.error_converged,
+                row.error_reference
+            );
+        }
+        if let Some(choice) = &r.choice {
+            match choice {
+                Some(c) => {
+                    let _ = writeln!(
+                        s,
+                        "  --tolerance choice: {} with {} elements of order {} ({} unknowns, error {:.2e})",
+                        c.law, c.resolution.elements, c.resolution.order, c.unknowns, c.error_reference
+                    );
+                }
+                None => {
+                    let _ = writeln!(s, "  --tolerance choice: none of the candidates meets it");
+                }
+            }
+        }
+        for f in &r.failures {
+            let _ = writeln!(s, "  failed: {f}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Error against the reference vs wall time, log-log, one panel per case, one colour per law,
+/// the Pareto front joined.
+pub fn plot(file: &Path, reports: &[CaseReport]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("plot: {e}");
+    let root = SVGBackend::new(file, (1200, 900)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let panels = root.split_evenly((2, 2));
+    for (area, r) in panels.iter().zip(reports) {
+        // The reference run itself (error 0) has no place on a log axis.
+        let pts: Vec<(f64, f64)> = r
+            .rows
+            .iter()
+            .filter(|x| x.error_reference > 0.0)
+            .map(|x| (1e3 * x.run.seconds, x.error_reference))
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let (tmin, tmax) = pts.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
+        let (emin, emax) = pts.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+            (a.min(p.1), b.max(p.1))
+        });
+        let mut chart = ChartBuilder::on(area)
+            .caption(r.case.label(), ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                ((tmin * 0.7)..(tmax * 1.4)).log_scale(),
+                ((emin * 0.5)..(emax * 2.0)).log_scale(),
+            )
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .light_line_style(RGBColor(240, 240, 240))
+            .x_desc("wall time (ms)")
+            .y_desc("relative error vs reference")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()
+            .map_err(|e| err(&e))?;
+        for (i, law) in LAW_COST_ORDER.iter().enumerate() {
+            let c = colour(i);
+            let series: Vec<(f64, f64)> = r
+                .rows
+                .iter()
+                .filter(|x| x.run.law == *law && x.error_reference > 0.0)
+                .map(|x| (1e3 * x.run.seconds, x.error_reference))
+                .collect();
+            chart
+                .draw_series(series.iter().map(|&p| Circle::new(p, 3, c.filled())))
+                .map_err(|e| err(&e))?
+                .label(law.name())
+                .legend(move |(x, y)| Circle::new((x + 6, y), 3, c.filled()));
+        }
+        let mut front: Vec<(f64, f64)> = r
+            .rows
+            .iter()
+            .filter(|x| x.pareto && x.error_reference > 0.0)
+            .map(|x| (1e3 * x.run.seconds, x.error_reference))
+            .collect();
+        front.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart
+            .draw_series(LineSeries::new(front, BLACK.stroke_width(1)))
+            .map_err(|e| err(&e))?
+            .label("Pareto front")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 12, y)], BLACK));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))
+}
