@@ -13,7 +13,10 @@ use softbeam_cli::{output, sweep};
 use softbeam_incremental::Resolution;
 use softbeam_model::Support;
 use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 
 type CmdResult = Result<(), (u8, String)>;
 
@@ -267,21 +270,96 @@ pub fn trace(
             ),
         ));
     }
-    let r = sf
-        .run()
-        .map_err(|e| (e.exit_code(), format!("error: {}: {e}", scene.display())))?;
-    let RunResult::Path(p) = &r else {
-        return Err((1, "error: the scene did not produce a path".into()));
+    let plan = sf
+        .plan()
+        .map_err(|e| (2, format!("error: {}: {e}", scene.display())))?;
+    // Records are written (and flushed) as the continuation delivers them, so a long run can
+    // be followed live and an interrupted one (Ctrl-C) keeps every point computed.
+    let sink: Box<dyn Write> = match out {
+        Some(f) => Box::new(create(f, "--out")?),
+        None => Box::new(std::io::stdout()),
     };
-    match out {
-        Some(f) => write_records(create(f, "--out")?, format, &p.records).map_err(io_err)?,
-        None => write_records(std::io::stdout().lock(), format, &p.records).map_err(io_err)?,
+    let mut writer = RecordWriter::new(sink, format);
+    let stop = interrupt_flag();
+    let mut write_error: Option<String> = None;
+    let result = plan.path_with(|rec| {
+        if let Err(e) = writer.write(rec) {
+            write_error = Some(e);
+            return ControlFlow::Break(());
+        }
+        if stop.load(Ordering::SeqCst) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    });
+    if let Some(e) = write_error {
+        return Err((1, format!("error: writing records: {e}")));
+    }
+    let p = result.map_err(|e| (e.exit_code(), format!("error: {}: {e}", scene.display())))?;
+    if stop.load(Ordering::SeqCst) {
+        return Err((
+            130,
+            format!("interrupted: {} points written", p.records.len()),
+        ));
     }
     eprintln!("{} points; stop: {}", p.records.len(), p.stop);
     if let Some(f) = plot_file {
-        plot_result(f, &r)?;
+        plot_result(f, &RunResult::Path(p))?;
     }
     Ok(())
+}
+
+/// Writes trace records one at a time (CSV with a header, or JSON lines), flushing each.
+struct RecordWriter<W: Write> {
+    format: RowFormat,
+    csv: Option<csv::Writer<W>>,
+    raw: Option<W>,
+}
+
+impl<W: Write> RecordWriter<W> {
+    fn new(w: W, format: RowFormat) -> Self {
+        match format {
+            RowFormat::Csv => Self {
+                format,
+                csv: Some(csv::Writer::from_writer(w)),
+                raw: None,
+            },
+            RowFormat::Jsonl => Self {
+                format,
+                csv: None,
+                raw: Some(w),
+            },
+        }
+    }
+
+    fn write(&mut self, r: &TraceRecord) -> Result<(), String> {
+        match (self.format, self.csv.as_mut(), self.raw.as_mut()) {
+            (RowFormat::Csv, Some(w), _) => {
+                w.serialize(r).map_err(|e| e.to_string())?;
+                w.flush().map_err(|e| e.to_string())
+            }
+            (RowFormat::Jsonl, _, Some(w)) => {
+                let s = serde_json::to_string(r).map_err(|e| e.to_string())?;
+                writeln!(w, "{s}").map_err(|e| e.to_string())?;
+                w.flush().map_err(|e| e.to_string())
+            }
+            _ => Err("record writer misconfigured".into()),
+        }
+    }
+}
+
+/// A flag set by Ctrl-C (SIGINT). The first call installs the handler; later calls return the
+/// same flag. If the handler cannot be installed the flag simply never rises.
+pub fn interrupt_flag() -> Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let f = Arc::new(AtomicBool::new(false));
+        let g = f.clone();
+        let _ = ctrlc::set_handler(move || g.store(true, Ordering::SeqCst));
+        f
+    })
+    .clone()
 }
 
 pub fn sweep_closed(
@@ -435,22 +513,36 @@ pub fn sweep_scene(a: SweepArgs<'_>) -> CmdResult {
     };
     let mut rows: Vec<Vec<Value>> = Vec::new();
     let mut failed = 0usize;
-    sweep::run_points(&base, a.vary, &todo, kinds, |_, row| {
-        if !row.last().is_none_or(Value::is_null) {
-            failed += 1;
-        }
-        w.row(&row)?;
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-        if a.plot.is_some() {
-            rows.push(row);
-        }
-        Ok(())
-    })
+    let interrupted = interrupt_flag();
+    let complete = sweep::run_points(
+        &base,
+        a.vary,
+        &todo,
+        kinds,
+        || interrupted.load(Ordering::SeqCst),
+        |_, row| {
+            if !row.last().is_none_or(Value::is_null) {
+                failed += 1;
+            }
+            w.row(&row)?;
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+            if a.plot.is_some() {
+                rows.push(row);
+            }
+            Ok(())
+        },
+    )
     .map_err(io_err)?;
     if let Some(b) = bar {
         b.finish_and_clear();
+    }
+    if !complete {
+        return Err((
+            130,
+            "interrupted: every finished row is written; rerun with --resume to continue".into(),
+        ));
     }
     eprintln!(
         "{} points computed{}{}",

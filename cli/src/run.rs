@@ -13,6 +13,7 @@ use softbeam_bifurcation::critical::{
 use softbeam_incremental::{Discretisation, SceneError};
 use softbeam_model::analytic::closed_form;
 use softbeam_model::slab::slab_critical;
+use std::ops::ControlFlow;
 use thiserror::Error;
 
 /// Why a run failed: bad input (exit code 2) or a runtime failure (exit code 1).
@@ -402,7 +403,18 @@ impl Plan {
     }
 
     fn path(&self) -> Result<PathResult, RunError> {
+        self.path_with(|_| ControlFlow::Continue(()))
+    }
+
+    /// Runs a path or post-buckling analysis, handing every record to `on_record` as soon as
+    /// its point is computed (so a long run can be streamed and nothing is lost if it stops
+    /// early); `ControlFlow::Break` stops the continuation (stop reason: observer).
+    pub fn path_with(
+        &self,
+        mut on_record: impl FnMut(&TraceRecord) -> ControlFlow<()>,
+    ) -> Result<PathResult, RunError> {
         let d = self.discretisation()?;
+        let mut observer = |bp: &BranchPoint| on_record(&self.record(&d, bp));
         let (branch, kind, critical_load): (Branch, &'static str, Option<f64>) = match &self
             .analysis
         {
@@ -415,7 +427,7 @@ impl Plan {
                     self.continuation_options(Some(*max_load), *max_points, *max_end_rotation);
                 let c = Continuation::new(&d, &vec![0.0; d.ndof()], 0.0, opts)
                     .map_err(|e| RunError::Runtime(e.to_string()))?;
-                (c.run(), "path", None)
+                (c.run_with(&mut observer), "path", None)
             }
             AnalysisPlan::PostBuckling {
                 mode,
@@ -444,9 +456,13 @@ impl Plan {
                 opts.p_min = 0.0;
                 let c = switch_from_critical(&d, &crit, *sign, opts)
                     .map_err(|e| RunError::Runtime(e.to_string()))?;
-                (c.run(), "post-buckling", Some(crit.p))
+                (c.run_with(&mut observer), "post-buckling", Some(crit.p))
             }
-            AnalysisPlan::Critical { .. } => unreachable!("path() is only called for paths"),
+            AnalysisPlan::Critical { .. } => {
+                return Err(RunError::Runtime(
+                    "a critical analysis has no path; use `run`".into(),
+                ))
+            }
         };
         let records: Vec<TraceRecord> =
             branch.points.iter().map(|bp| self.record(&d, bp)).collect();

@@ -428,16 +428,21 @@ pub fn key_cells(p: &Point) -> Vec<Value> {
     p.values.iter().map(cell).collect()
 }
 
-/// Runs `pts` in parallel chunks, calling `sink` with each full row in order.
+/// Runs `pts` in parallel chunks, calling `sink` with each full row in order. `stop` is checked
+/// before every chunk (Ctrl-C): `Ok(false)` when it stopped early, every finished row written.
 pub fn run_points(
     base: &toml::Table,
     vary: &[Vary],
     pts: &[Point],
     kinds: Kinds,
+    stop: impl Fn() -> bool,
     mut sink: impl FnMut(&Point, Vec<Value>) -> std::io::Result<()>,
-) -> std::io::Result<()> {
+) -> std::io::Result<bool> {
     let chunk = 4 * rayon::current_num_threads().max(1);
     for c in pts.chunks(chunk) {
+        if stop() {
+            return Ok(false);
+        }
         let rows: Vec<Vec<Value>> = c
             .par_iter()
             .with_max_len(1)
@@ -451,5 +456,5 @@ pub fn run_points(
             sink(p, r)?;
         }
     }
-    Ok(())
+    Ok(true)
 }
