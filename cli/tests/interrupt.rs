@@ -35,7 +35,7 @@ order = 2
     )
     .unwrap();
     let out = dir.join("long.csv");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_softbeam"))
+    let child = Command::new(env!("CARGO_BIN_EXE_softbeam"))
         .args(["trace", scene.to_str().unwrap(), "--format", "csv", "--out"])
         .arg(&out)
         .stderr(Stdio::piped())
