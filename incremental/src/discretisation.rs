@@ -84,6 +84,9 @@ struct Element {
     points: Vec<(f64, f64, DMatrix<f64>)>,
 }
 
+/// Largest number of element-local dofs (Lagrange degree 4: 5 nodes x 3 dofs).
+const MAX_LOCAL: usize = 15;
+
 /// Local dof -> list of (global dof, coefficient).
 type DofMap = Vec<(usize, f64)>;
 
@@ -524,34 +527,66 @@ impl Discretisation {
         } else {
             Vec::new()
         };
+        // Element work on the stack: at most 5 nodes x 3 dofs (Lagrange p = 4) or 8 (Hermite).
+        let mut ge = [0.0f64; MAX_LOCAL];
+        let mut ke = [0.0f64; MAX_LOCAL * MAX_LOCAL];
+        let mut tb = [0.0f64; 4 * MAX_LOCAL];
         for (ie, el) in self.elements.iter().enumerate() {
             let d = Self::gather(el, u);
             let nloc = d.len();
-            let mut ge = DVector::<f64>::zeros(nloc);
-            let mut ke = DMatrix::<f64>::zeros(nloc, nloc);
+            ge[..nloc].iter_mut().for_each(|v| *v = 0.0);
+            if need.tangent {
+                ke[..nloc * nloc].iter_mut().for_each(|v| *v = 0.0);
+            }
             for (w, x, b) in &el.points {
-                let q4 = b * &d;
-                let q = Vector4::new(q4[0], q4[1], q4[2], q4[3]);
+                // b is 4 x nloc, column-major: b[(r, c)] = bs[4 c + r].
+                let bs = b.as_slice();
+                let mut q = Vector4::zeros();
+                for (c, dc) in d.iter().enumerate() {
+                    for rr in 0..4 {
+                        q[rr] += bs[4 * c + rr] * dc;
+                    }
+                }
                 let sp = self.strain_point(&q);
                 law.check(&sp.strain).map_err(|limit| EvalError {
                     element: ie,
                     x: *x,
                     limit,
                 })?;
-                energy += w * law.energy(&sp.strain);
-                let f = law.forces(&sp.strain);
+                let (phi, f, c) = law.evaluate(&sp.strain);
+                energy += w * phi;
                 let gq = sp.jac.transpose() * nalgebra::Vector3::new(f.n, f.s, f.m);
                 if need.residual {
-                    ge += b.transpose() * (gq * *w);
+                    for (cc, g) in ge[..nloc].iter_mut().enumerate() {
+                        let col = &bs[4 * cc..4 * cc + 4];
+                        *g +=
+                            w * (col[0] * gq[0] + col[1] * gq[1] + col[2] * gq[2] + col[3] * gq[3]);
+                    }
                 }
                 if need.tangent {
-                    let c = law.tangent(&sp.strain);
-                    let hq = sp.jac.transpose() * c * sp.jac
+                    let hq = (sp.jac.transpose() * c * sp.jac
                         + sp.hess[0] * f.n
                         + sp.hess[1] * f.s
-                        + sp.hess[2] * f.m;
-                    let bt = b.transpose();
-                    ke += &bt * (hq * *w) * b;
+                        + sp.hess[2] * f.m)
+                        * *w;
+                    // tb = hq B (4 x nloc), then ke += B^T tb.
+                    for cc in 0..nloc {
+                        let col = &bs[4 * cc..4 * cc + 4];
+                        for rr in 0..4 {
+                            tb[4 * cc + rr] = hq[(rr, 0)] * col[0]
+                                + hq[(rr, 1)] * col[1]
+                                + hq[(rr, 2)] * col[2]
+                                + hq[(rr, 3)] * col[3];
+                        }
+                    }
+                    for c1 in 0..nloc {
+                        let b1 = &bs[4 * c1..4 * c1 + 4];
+                        for c2 in 0..nloc {
+                            let t2 = &tb[4 * c2..4 * c2 + 4];
+                            ke[c1 * nloc + c2] +=
+                                b1[0] * t2[0] + b1[1] * t2[1] + b1[2] * t2[2] + b1[3] * t2[3];
+                        }
+                    }
                 }
             }
             if need.residual {
@@ -564,7 +599,7 @@ impl Discretisation {
             if let Some(k) = k.as_deref_mut() {
                 for (l1, m1) in el.map.iter().enumerate() {
                     for (l2, m2) in el.map.iter().enumerate() {
-                        let v = ke[(l1, l2)];
+                        let v = ke[l1 * nloc + l2];
                         if v == 0.0 {
                             continue;
                         }

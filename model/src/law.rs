@@ -41,6 +41,11 @@ pub trait SectionLaw: std::fmt::Debug + Send + Sync {
     /// The tangent `Hess Phi` in `(a, gamma, kappa)` order (symmetric).
     fn tangent(&self, e: &Strain) -> Matrix3<f64>;
 
+    /// Energy, forces and tangent in one call (laws override it to share the work).
+    fn evaluate(&self, e: &Strain) -> (f64, Forces, Matrix3<f64>) {
+        (self.energy(e), self.forces(e), self.tangent(e))
+    }
+
     /// True when the tangent restricted to the free components is positive definite (the law is
     /// locally convex: a section in this state is materially stable). Spec Sec. 4 "Convexity".
     fn is_convex(&self, e: &Strain) -> bool {

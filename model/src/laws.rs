@@ -119,6 +119,9 @@ impl SectionLaw for Timoshenko {
     fn tangent(&self, e: &Strain) -> Matrix3<f64> {
         truncated(e, true).2
     }
+    fn evaluate(&self, e: &Strain) -> (f64, Forces, Matrix3<f64>) {
+        truncated(e, true)
+    }
 }
 
 impl SectionLaw for EulerBernoulli {
@@ -142,6 +145,9 @@ impl SectionLaw for EulerBernoulli {
     }
     fn tangent(&self, e: &Strain) -> Matrix3<f64> {
         truncated(e, false).2
+    }
+    fn evaluate(&self, e: &Strain) -> (f64, Forces, Matrix3<f64>) {
+        truncated(e, false)
     }
 }
 
@@ -243,6 +249,9 @@ impl SectionLaw for TimoshenkoExactThickness {
     }
     fn tangent(&self, e: &Strain) -> Matrix3<f64> {
         exact_thickness(e).2
+    }
+    fn evaluate(&self, e: &Strain) -> (f64, Forces, Matrix3<f64>) {
+        exact_thickness(e)
     }
 }
 
