@@ -36,13 +36,28 @@ pub(crate) struct Event {
 /// than the axial scale, so a loose tolerance would leave a poor null vector).
 const EIG_TOL: f64 = 1e-12;
 
+/// `dp/ds` at the base `a` for the fold test of the step to `b`: the tangent's; or, where it
+/// vanishes (the start of a pitchfork branch switched onto with the tangent `(phi, 0)`:
+/// `|t_p| / p_ref <= 1e-9` of the unit tangent), the direction in which `p` left the base
+/// over the step, `p_B - p_A`. A branch that leaves `A` with `dp/ds = 0`, ends below `p_A` and
+/// arrives at `B` with `dp/ds > 0` turned in between (a subcritical pitchfork whose fold lies
+/// inside the first step); the tangent's zero would hide it.
+pub(crate) fn base_slope(wp: f64, a: &super::palc::Base, b: &State) -> f64 {
+    if a.t.p.abs() * wp.sqrt() > 1e-9 {
+        a.t.p
+    } else {
+        b.p - a.p
+    }
+}
+
 /// True when a fold and a stability change of two or more share one step: halve to separate.
 pub(crate) fn needs_separation(
     opts: &ContinuationOptions,
+    wp: f64,
     a: &super::palc::Base,
     b: &State,
 ) -> bool {
-    if !opts.detect_folds || a.t.p * b.tangent.p >= 0.0 {
+    if !opts.detect_folds || base_slope(wp, a, b) * b.tangent.p >= 0.0 {
         return false;
     }
     match (a.index, b.index) {
@@ -65,6 +80,9 @@ struct Located {
     bracket_p: (f64, f64),
     localised: bool,
     iterations: usize,
+    /// The corrector failed inside the bracket (at the regula-falsi point and at the midpoint):
+    /// no continuous branch joins the bracketing points along the hyperplanes of the step.
+    broken: bool,
 }
 
 /// Illinois regula falsi on `[0, ds]` with `f(0) = fa`, `f(ds) = fb` of opposite signs.
@@ -92,6 +110,7 @@ fn localise(
     let mut last_a = true;
     let mut side = 0i32;
     let mut localised = false;
+    let mut broken = false;
     let mut iterations = 0;
     for _ in 0..max_it {
         if b - a <= tol {
@@ -111,12 +130,16 @@ fn localise(
             Err(_) => {
                 let mid = 0.5 * (a + b);
                 if x == mid {
+                    broken = true;
                     break;
                 }
                 x = mid;
                 match c.correct(x) {
                     Ok(s) => s,
-                    Err(_) => break,
+                    Err(_) => {
+                        broken = true;
+                        break;
+                    }
                 }
             }
         };
@@ -164,6 +187,7 @@ fn localise(
         bracket_p: (pa, pb),
         localised,
         iterations,
+        broken,
     }
 }
 
@@ -237,13 +261,20 @@ fn special(
 }
 
 /// All events between the base and the accepted step `b` (step `ds`), sorted by arclength and
-/// cut after the first stop event. Returns them and `B`'s state.
-pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>, State) {
+/// cut after the first stop event. Returns them, `B`'s state, and whether the step is
+/// suspect: a fold or branch point whose localisation found no corrected point inside its
+/// bracket (the corrector failed there), i.e. `B` is not joined to `A` by a continuous branch
+/// along the step's hyperplanes -- the step jumped, e.g. from the primary path of an imperfect
+/// column past its fold onto the complementary path (the index change then looks like a
+/// branch point that cannot be localised). The caller halves such a step.
+pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>, State, bool) {
     let opts = c.opts.clone();
     let base = c.base().clone();
     let disc = c.disc;
     let mut out: Vec<Event> = Vec::new();
-    let fold = opts.detect_folds && base.t.p * b.st.tangent.p < 0.0;
+    let mut suspect = false;
+    let slope_a = base_slope(c.metric.wp, &base, &b.st);
+    let fold = opts.detect_folds && slope_a * b.st.tangent.p < 0.0;
     let bp = opts.detect_branch_points
         && !fold
         && matches!((base.index, b.st.index), (Some(i), Some(j)) if i != j);
@@ -265,6 +296,7 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
                     pr
                 };
                 let loc = localise(c, ds, pa, pb, false, false, 0.0, &mut test);
+                suspect |= loc.broken && !loc.localised;
                 let sp = special(c, SpecialKind::BranchPoint, &loc, (ia, b_state.index));
                 out.push(Event {
                     sigma: loc.sigma,
@@ -287,13 +319,21 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
         index: base.index,
     };
     if fold {
-        let pa = plain(a_state(), base.t.p);
+        // (A zero slope at A gets the sign of `base_slope` and B's magnitude: the first
+        // regula-falsi point is then the midpoint.)
+        let fa = if slope_a == base.t.p {
+            base.t.p
+        } else {
+            slope_a.signum() * b_state.tangent.p.abs()
+        };
+        let pa = plain(a_state(), fa);
         let pb = plain(b_state.clone(), b_state.tangent.p);
         let mut test = |_: &mut Continuation<'_>, s: Solved| {
             let v = s.st.tangent.p;
             plain(s.st, v)
         };
         let loc = localise(c, ds, pa, pb, false, false, 1e-14, &mut test);
+        suspect |= loc.broken && !loc.localised;
         let sp = special(c, SpecialKind::Fold, &loc, (base.index, b_state.index));
         out.push(Event {
             sigma: loc.sigma,
@@ -384,5 +424,5 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
     if let Some(i) = out.iter().position(|e| e.stop.is_some()) {
         out.truncate(i + 1);
     }
-    (out, b_state)
+    (out, b_state, suspect)
 }

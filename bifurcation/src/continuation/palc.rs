@@ -36,8 +36,9 @@
 //! ## Step control
 //! A step is rejected and halved when the corrector fails (domain left, no convergence within
 //! `max_corrector_iterations`, or, from the third iteration on, a residual above the
-//! predictor's: the step is shrunk before Newton wanders off) or when the tangent turns by more than
-//! `max_angle`. After an accepted step with `k` iterations and tangent turn `alpha`,
+//! predictor's: the step is shrunk before Newton wanders off), when the tangent turns by more than
+//! `max_angle`, or when a fold or branch point inside the step cannot be localised because the
+//! corrector fails inside its bracket (the step jumped to another branch; `events::scan`). After an accepted step with `k` iterations and tangent turn `alpha`,
 //! `ds <- ds * min(sqrt(target / k) in [1/2, max_growth], max_angle / (2 alpha))`, clamped to
 //! `[ds_min, ds_max]`. A failure at `ds_min` stops the run ([`StopReason::StepTooSmall`], or
 //! [`StopReason::LawLimit`] when the cause was the law's domain).
@@ -427,7 +428,7 @@ impl<'a> Continuation<'a> {
     fn advance(&mut self) {
         let o = self.opts.clone();
         let mut ds = self.ds;
-        let (sol, angle) = loop {
+        let (found, sol, angle) = loop {
             match self.correct(ds) {
                 Ok(sol) => {
                     let t = &sol.st.tangent;
@@ -436,13 +437,22 @@ impl<'a> Continuation<'a> {
                         .inner(&self.base.t.u, self.base.t.p, &t.u, t.p)
                         .clamp(-1.0, 1.0);
                     let angle = c.acos();
-                    let sep = events::needs_separation(&self.opts, &self.base, &sol.st);
+                    let sep =
+                        events::needs_separation(&self.opts, self.metric.wp, &self.base, &sol.st);
                     if (angle > o.max_angle || sep) && ds > o.ds_min {
                         self.rejected += 1;
                         ds = (ds * 0.5).max(o.ds_min);
                         continue;
                     }
-                    break (sol, angle);
+                    // Special points and stop events between the base and the new point; a
+                    // step that jumped to another branch (see `events::scan`) is halved.
+                    let (found, sol, suspect) = events::scan(self, sol, ds);
+                    if suspect && ds > o.ds_min {
+                        self.rejected += 1;
+                        ds = (ds * 0.5).max(o.ds_min);
+                        continue;
+                    }
+                    break (found, sol, angle);
                 }
                 Err(fail) => {
                     self.rejected += 1;
@@ -454,8 +464,6 @@ impl<'a> Continuation<'a> {
                 }
             }
         };
-        // Special points and stop events between the base and the new point.
-        let (found, sol) = events::scan(self, sol, ds);
         let mut stop_here = None;
         let mut last_sigma = 0.0f64;
         for ev in found {
