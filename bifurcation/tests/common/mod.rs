@@ -102,3 +102,124 @@ pub fn ends_meet_modulus() -> f64 {
     }
     0.5 * (lo + hi)
 }
+
+/// One equilibrium of a displacement-controlled solve: the controlled value, the load, the
+/// state.
+#[derive(Debug, Clone)]
+pub struct Controlled {
+    /// Prescribed transverse displacement `v(X_c) / L`.
+    pub w: f64,
+    /// Load parameter found.
+    pub p: f64,
+    /// State.
+    pub u: Vec<f64>,
+}
+
+/// Natural-parameter continuation in the transverse displacement `v(at)` (displacement
+/// control): for each `w` of `targets`, in order, Newton on `R(u, p) = 0`, `v(u; at) = w`
+/// from the previous solution (secant predictor), with the bordered system eliminated on the
+/// banded factor of `K`. Independent of the pseudo-arclength code (other parametrisation,
+/// other corrector, no step control); passes folds in `p` because `w` stays monotone there.
+/// `v` is linear in `u` (`Discretisation::field`), so the constraint gradient `c` is exact.
+/// Panics when Newton does not reach `||R||_inf <= 1e-10 force_scale(p)` in 30 iterations
+/// (a reference that fails must not pass silently).
+pub fn displacement_control(
+    d: &softbeam_incremental::Discretisation,
+    at: f64,
+    targets: &[f64],
+    u0: &[f64],
+    p0: f64,
+) -> Vec<Controlled> {
+    use softbeam_incremental::linsolve::Factor;
+    use softbeam_incremental::newton::norm_inf;
+    use softbeam_incremental::Need;
+    let n = d.ndof();
+    let c: Vec<f64> = (0..n)
+        .map(|i| {
+            let mut e = vec![0.0; n];
+            e[i] = 1.0;
+            d.field(&e, at).1
+        })
+        .collect();
+    let vdot = |u: &[f64]| -> f64 { u.iter().zip(&c).map(|(a, b)| a * b).sum() };
+    let mut out: Vec<Controlled> = Vec::with_capacity(targets.len());
+    let (mut u, mut p) = (u0.to_vec(), p0);
+    for (j, &w) in targets.iter().enumerate() {
+        // Secant predictor from the last two solutions.
+        if j >= 2 {
+            let (a, b) = (&out[j - 2], &out[j - 1]);
+            let t = (w - b.w) / (b.w - a.w);
+            u = b.u.iter().zip(&a.u).map(|(x, y)| x + t * (x - y)).collect();
+            p = b.p + t * (b.p - a.p);
+        }
+        let mut converged = false;
+        for _ in 0..30 {
+            let ev = d
+                .evaluate(
+                    &u,
+                    p,
+                    Need {
+                        residual: true,
+                        tangent: true,
+                    },
+                )
+                .expect("reference state inside the law's domain");
+            let r = ev.residual;
+            let g = vdot(&u) - w;
+            if norm_inf(&r) <= 1e-10 * d.force_scale(p) && g.abs() <= 1e-13 {
+                converged = true;
+                break;
+            }
+            let f = Factor::new(&ev.tangent.expect("tangent requested")).expect("K factors");
+            let neg: Vec<f64> = r.iter().map(|x| -x).collect();
+            let a = f.solve(&neg).expect("solve");
+            let b = f.solve(&d.load_derivative(&u)).expect("solve");
+            // c.(a - dp b) = -g
+            let dp = (vdot(&a) + g) / vdot(&b);
+            u.iter_mut()
+                .zip(a.iter().zip(&b))
+                .for_each(|(x, (ai, bi))| *x += ai - dp * bi);
+            p += dp;
+        }
+        assert!(
+            converged,
+            "displacement control did not converge at w = {w}"
+        );
+        out.push(Controlled { w, p, u: u.clone() });
+    }
+    out
+}
+
+/// Linear interpolation of `y(x)` on a table sorted by increasing `x`; `None` outside it.
+pub fn interpolate(table: &[(f64, f64)], x: f64) -> Option<f64> {
+    let i = table.partition_point(|e| e.0 < x);
+    if i == 0 {
+        return (table.first()?.0 == x).then(|| table[0].1);
+    }
+    if i == table.len() {
+        return None;
+    }
+    let (a, b) = (table[i - 1], table[i]);
+    Some(a.1 + (x - a.0) / (b.0 - a.0) * (b.1 - a.1))
+}
+
+/// Cubic (Lagrange, 4 points) interpolation of `y(x)` on a table sorted by increasing `x`;
+/// `None` outside it.
+pub fn interpolate_cubic(table: &[(f64, f64)], x: f64) -> Option<f64> {
+    if table.len() < 4 || x < table[0].0 || x > table[table.len() - 1].0 {
+        return None;
+    }
+    let i = table.partition_point(|e| e.0 < x).clamp(2, table.len() - 2);
+    let pts = &table[i - 2..i + 2];
+    let mut y = 0.0;
+    for (j, pj) in pts.iter().enumerate() {
+        let mut l = 1.0;
+        for (m, pm) in pts.iter().enumerate() {
+            if m != j {
+                l *= (x - pm.0) / (pj.0 - pm.0);
+            }
+        }
+        y += l * pj.1;
+    }
+    Some(y)
+}
