@@ -886,7 +886,18 @@ impl SceneFile {
                 ))
             }
             (Some(p), None) => Some(positive("analysis.max_load", p)?),
-            (None, Some(q)) => Some(positive("analysis.max_load_ei", q)? / (3.0 * s * s)),
+            (None, Some(q)) => {
+                let q = positive("analysis.max_load_ei", q)?;
+                let p = q / (3.0 * s * s);
+                if !(p.is_finite() && p > 0.0) {
+                    return Err(invalid(
+                        "analysis.max_load_ei",
+                        q,
+                        format!("at slenderness {s} the load bound p = max_load_ei / (3 s^2) = {p} is out of range: give max_load (p) instead"),
+                    ));
+                }
+                Some(p)
+            }
             (None, None) => None,
         };
         let max_points = int_in(

@@ -430,3 +430,26 @@ fn binary_refuses_hostile_files_with_exit_code_2() {
         }
     }
 }
+
+/// `max_load_ei / (3 s^2)` overflowing (tiny L/H) or underflowing (huge L/H) is bad input
+/// naming the key, not a run that fails later (found by the fuzz corpus: exit 1, "singular
+/// tangent" / "invalid continuation option p_max = 0").
+#[test]
+fn load_bound_out_of_range_at_extreme_slenderness_is_refused() {
+    let corpus = root().join("fuzz/corpus/scene_parse");
+    for name in ["max-load-ei-tiny-s.toml", "slenderness-huge.toml"] {
+        let text = std::fs::read_to_string(corpus.join(name)).unwrap();
+        let err = SceneFile::from_toml(&text)
+            .unwrap()
+            .plan()
+            .expect_err(name)
+            .to_string();
+        assert!(err.contains("analysis.max_load_ei"), "{name}: {err}");
+        let o = Command::new(env!("CARGO_BIN_EXE_softbeam"))
+            .arg("run")
+            .arg(corpus.join(name))
+            .output()
+            .expect("binary runs");
+        assert_eq!(o.status.code(), Some(2), "{name}");
+    }
+}
