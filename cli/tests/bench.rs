@@ -12,7 +12,11 @@ fn softbeam(args: &[&str]) -> std::process::Output {
 #[test]
 fn quick_bench_writes_every_run_with_a_pareto_front_per_case() {
     let out = softbeam(&["bench", "--quick", "--repeats", "1", "--format", "csv"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();
     assert_eq!(
@@ -23,7 +27,10 @@ fn quick_bench_writes_every_run_with_a_pareto_front_per_case() {
     // 4 cases x 5 laws x 3 resolutions.
     assert_eq!(rows.len(), 60, "{text}");
     for case in ["critical pinned L/H=5", "cantilever tip FL^2/EI=5 L/H=20"] {
-        assert!(rows.iter().any(|r| r[0] == case && r[9] == "true"), "{case}");
+        assert!(
+            rows.iter().any(|r| r[0] == case && r[9] == "true"),
+            "{case}"
+        );
     }
     for r in &rows {
         let e: f64 = r[8].parse().unwrap();
@@ -36,6 +43,9 @@ fn bad_tolerance_exits_2_naming_the_option() {
     for bad in ["0", "-1", "nan", "abc"] {
         let out = softbeam(&["bench", "--quick", "--tolerance", bad]);
         assert_eq!(out.status.code(), Some(2), "{bad}");
-        assert!(String::from_utf8_lossy(&out.stderr).contains("--tolerance"), "{bad}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("--tolerance"),
+            "{bad}"
+        );
     }
 }
