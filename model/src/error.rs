@@ -5,7 +5,7 @@ use thiserror::Error;
 /// A parameter outside its valid range. Carries the parameter's name, the offending value and the
 /// valid range in words, so a CLI can pass it straight to the user.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("invalid {name} = {value}: must be {range}")]
+#[error("invalid {name} = {}: must be {range}", crate::error::show(*.value))]
 pub struct InvalidParameter {
     /// Name of the parameter as the user knows it (e.g. `"slenderness"`).
     pub name: &'static str,
@@ -91,4 +91,15 @@ pub enum RootError {
         /// The solver's message.
         message: String,
     },
+}
+
+/// A number for messages: plain decimal for moderate magnitudes, scientific notation for
+/// very large or very small ones (Rust's `{}` prints `1e-300` as 300 decimal digits).
+pub fn show(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }

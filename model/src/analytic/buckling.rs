@@ -102,7 +102,10 @@ pub struct Critical {
 pub enum NoCritical {
     /// The law has no bifurcation at this slenderness: it needs `L/H` beyond `threshold`
     /// (spec Sec. 8, "Existence thresholds"; an artefact of the law's `a^-6` bending stiffening).
-    #[error("no bifurcation: L/H = {slenderness} is below the law's threshold {threshold}")]
+    #[error(
+        "no bifurcation: L/H = {} is below the law's threshold {threshold}",
+        crate::error::show(*.slenderness)
+    )]
     BelowThreshold {
         /// The slenderness asked for.
         slenderness: f64,
