@@ -11,9 +11,9 @@
 
 use super::palc::{Continuation, ContinuationError, Metric, Tangent};
 use super::{BranchPoint, ContinuationOptions, SpecialKind, SpecialPoint};
+use crate::critical::{critical_points, CriticalError, CriticalOptions};
 use softbeam_incremental::linsolve::SingularTangent;
-use softbeam_incremental::newton::{solve as newton_solve, NewtonOptions};
-use softbeam_incremental::{Discretisation, Linearisation, LinearisationError, SolveError, Stats};
+use softbeam_incremental::{Discretisation, Linearisation, LinearisationError, SolveError};
 use thiserror::Error;
 
 /// Why a switch could not be set up.
@@ -56,6 +56,9 @@ pub enum SwitchError {
     /// The continuation could not start.
     #[error(transparent)]
     Continuation(#[from] ContinuationError),
+    /// The critical-load search failed otherwise (e.g. a limit point of the fundamental path).
+    #[error(transparent)]
+    Critical(Box<CriticalError>),
 }
 
 /// A critical state on the fundamental path and its mode.
@@ -69,34 +72,23 @@ pub struct CriticalState {
     pub u: Vec<f64>,
     /// Unit null vector of `K` (sign: positive transverse displacement at `X / L = 1/(2 mode)`).
     pub vector: Vec<f64>,
-    /// The eigenvalue of `K` nearest zero at `p` (the residual singularity).
+    /// The Rayleigh quotient of `K` for the mode at `p` (the residual singularity).
     pub eigenvalue: f64,
-    /// Final bracket `(p_lo, p_hi)`: index `< mode` at `p_lo`, `>= mode` at `p_hi`.
+    /// Final bracket `(p_lo, p_hi)` of the localisation.
     pub bracket: (f64, f64),
-    /// Bisection steps.
+    /// Newton iterations of the search.
     pub iterations: usize,
 }
 
 const EIG_TOL: f64 = 1e-12;
 
-fn index_at(disc: &Discretisation, u: &[f64], p: f64) -> Result<usize, SwitchError> {
-    let lin = Linearisation::at(disc, u, p)?;
-    lin.stability_index().ok_or_else(|| {
-        SwitchError::Eigen(SingularTangent {
-            n: disc.ndof(),
-            reason: "LDL^T inertia unavailable".into(),
-        })
-    })
-}
-
 /// The `mode`-th critical state on the fundamental path from `u = 0`, `p = 0` (the straight
 /// column under its axial load; any scene whose fundamental path starts at the reference).
 ///
-/// Algorithm: Newton on the fundamental path at `p = p_ref 2^k / 2` (`p_ref = 1/(3 s^2)`, i.e.
-/// `F L^2 / EI = 2^k / 2`) until the `LDL^T` inertia reaches `mode`, then bisection on `p` with
-/// the inertia as the test (each step one Newton solve from the nearest state and one
-/// factorisation, `O(N)`), to `|p_hi - p_lo| <= 4 eps p`. The mode is the eigenvector nearest
-/// zero at the midpoint (shift-invert subspace iteration).
+/// Delegates to [`crate::critical::critical_points`]: Newton on the fundamental path, the
+/// `LDL^T` inertia to bracket, Brent's method on the strain-form Rayleigh quotient of the
+/// eigenvalue nearest zero to `1e-10` relative. The mode is that eigenvector, with the sign
+/// convention below; `iterations` counts the Newton iterations of the search.
 pub fn fundamental_critical_state(
     disc: &Discretisation,
     mode: usize,
@@ -104,65 +96,38 @@ pub fn fundamental_critical_state(
     if mode == 0 {
         return Err(SwitchError::Mode(mode));
     }
-    let s = disc.slenderness();
-    let p_ref = 1.0 / (3.0 * s * s);
-    let newton = NewtonOptions::default();
-    let mut stats = Stats::default();
-    let solve = |u: &[f64], p: f64, stats: &mut Stats| {
-        newton_solve(disc, u, p, &newton, stats)
-            .map(|e| e.u)
-            .map_err(|source| SwitchError::Fundamental { p, source })
-    };
-    let (mut lo, mut u_lo) = (0.0, vec![0.0; disc.ndof()]);
-    let mut hi = None;
-    for k in 0..60 {
-        let p = 0.5 * p_ref * 2f64.powi(k);
-        let u = solve(&u_lo, p, &mut stats)?;
-        if index_at(disc, &u, p)? >= mode {
-            hi = Some(p);
-            break;
-        }
-        (lo, u_lo) = (p, u);
-    }
-    let mut hi = hi.ok_or(SwitchError::NotFound {
-        mode,
-        p: 0.5 * p_ref * 2f64.powi(59),
+    let report = critical_points(disc, mode, &CriticalOptions::default()).map_err(|e| match e {
+        CriticalError::NotFound { searched_to, .. } => SwitchError::NotFound {
+            mode,
+            p: searched_to,
+        },
+        CriticalError::Solve { p, source, .. } => SwitchError::Fundamental { p, source },
+        CriticalError::Linearisation { source, .. } => SwitchError::Linearisation(source),
+        other => SwitchError::Critical(Box::new(other)),
     })?;
-    let mut iterations = 0;
-    while hi - lo > 4.0 * f64::EPSILON * hi && iterations < 200 {
-        let mid = 0.5 * (lo + hi);
-        let u = solve(&u_lo, mid, &mut stats)?;
-        iterations += 1;
-        if index_at(disc, &u, mid)? >= mode {
-            hi = mid;
-        } else {
-            (lo, u_lo) = (mid, u);
-        }
-    }
-    let p = 0.5 * (lo + hi);
-    let u = solve(&u_lo, p, &mut stats)?;
-    let lin = Linearisation::at(disc, &u, p)?;
-    let pair = lin
-        .eigenpairs_near_zero(1, EIG_TOL, None)?
+    let c = report
+        .points
         .into_iter()
-        .next()
-        .ok_or_else(|| SingularTangent {
-            n: disc.ndof(),
-            reason: "no eigenpair".into(),
-        })?;
-    let mut vector = pair.vector;
+        .nth(mode - 1)
+        .ok_or(SwitchError::NotFound { mode, p: f64::NAN })?;
+    let mut vector = c.mode;
     let (_, v, _) = disc.field(&vector, 0.5 / mode as f64);
     if v < 0.0 {
         vector.iter_mut().for_each(|x| *x = -*x);
     }
+    let norm2: f64 = vector.iter().map(|x| x * x).sum();
+    let eigenvalue = disc
+        .second_variation(&c.state, c.p, &vector)
+        .map(|q| q / norm2.max(f64::MIN_POSITIVE))
+        .unwrap_or(f64::NAN);
     Ok(CriticalState {
         mode,
-        p,
-        u,
+        p: c.p,
+        u: c.state,
         vector,
-        eigenvalue: pair.value,
-        bracket: (lo, hi),
-        iterations,
+        eigenvalue,
+        bracket: c.bracket,
+        iterations: report.stats.iterations,
     })
 }
 
