@@ -398,7 +398,22 @@ impl Plan {
                 quantity: Quantity::Rotation { at: 0.0 },
                 bound,
             }),
-            ..ContinuationOptions::default()
+            ..self.step_bounds()
+        }
+    }
+
+    /// The library's step defaults, with `analysis.max_step` (if given) as the largest step and
+    /// a first step no larger than it.
+    fn step_bounds(&self) -> ContinuationOptions {
+        let d = ContinuationOptions::default();
+        match self.max_step {
+            Some(m) => ContinuationOptions {
+                ds_max: m,
+                ds0: d.ds0.min(m),
+                ds_min: d.ds_min.min(m),
+                ..d
+            },
+            None => d,
         }
     }
 

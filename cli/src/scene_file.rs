@@ -252,6 +252,10 @@ pub struct AnalysisSpec {
     /// Post-buckling: the branch direction, `+1` (default) or `-1`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub branch: Option<i64>,
+    /// Path / post-buckling: largest continuation step (the scaled arclength of
+    /// `softbeam_bifurcation::continuation`, default 1); smaller values give more points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_step: Option<f64>,
 }
 
 /// `[resolution]`.
@@ -335,6 +339,7 @@ fn schema(path: &str) -> Option<&'static [&'static str]> {
             "count",
             "max_end_rotation",
             "branch",
+            "max_step",
         ],
         "resolution" => &["elements", "order"],
         _ => return None,
@@ -546,6 +551,8 @@ pub struct Plan {
     pub distributed: bool,
     /// Force unit `mu B H` in N and length `L` in m, when SI values are given.
     pub units: Option<Units>,
+    /// Largest continuation step of a path (`None`: the library default).
+    pub max_step: Option<f64>,
 }
 
 /// SI units of a scene with `shear_modulus`, `width`, `thickness`.
@@ -911,6 +918,11 @@ impl SceneFile {
             .max_end_rotation
             .map(|r| positive("analysis.max_end_rotation", r))
             .transpose()?;
+        let max_step = match a.max_step {
+            None => None,
+            Some(v) if v.is_finite() && (1e-6..=1e3).contains(&v) => Some(v),
+            Some(v) => return Err(invalid("analysis.max_step", v, "must be in [1e-6, 1e3]")),
+        };
         let column = column_case(left, right, &loads);
         let only = |key: &str, given: bool, kinds: &str| -> Result<(), SceneFileError> {
             if given {
@@ -936,6 +948,7 @@ impl SceneFile {
                     "path or post-buckling",
                 )?;
                 only("branch", a.branch.is_some(), "post-buckling")?;
+                only("max_step", a.max_step.is_some(), "path or post-buckling")?;
                 let count = int_in("analysis.count", a.count.unwrap_or(1), 1, 100)? as u32;
                 let method = match a.method.as_deref().map(|m| m.trim().to_ascii_lowercase()) {
                     None => None,
@@ -1033,6 +1046,7 @@ impl SceneFile {
             analysis,
             distributed,
             units,
+            max_step,
         })
     }
 }

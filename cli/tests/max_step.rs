@@ -1,0 +1,65 @@
+//! `analysis.max_step`: a smaller continuation step gives more points on the same path.
+
+use softbeam_cli::{RunResult, SceneFile};
+
+fn scene(extra: &str) -> String {
+    format!(
+        r#"
+[beam]
+law = "timoshenko"
+slenderness = 10.0
+[supports]
+left = "pinned"
+right = "sliding"
+[[load]]
+kind = "end-force"
+at = "right"
+direction = [-1.0, 0.0]
+[analysis]
+kind = "post-buckling"
+max_end_rotation = 1.0
+max_points = 2000
+{extra}
+[resolution]
+elements = 16
+"#
+    )
+}
+
+fn path(extra: &str) -> softbeam_cli::PathResult {
+    match SceneFile::from_toml(&scene(extra)).unwrap().run().unwrap() {
+        RunResult::Path(p) => p,
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn smaller_steps_give_more_points_on_the_same_path() {
+    let coarse = path("");
+    let fine = path("max_step = 0.01");
+    assert!(
+        fine.records.len() >= 4 * coarse.records.len(),
+        "{} vs {}",
+        fine.records.len(),
+        coarse.records.len()
+    );
+    // Both end on the monitor bound, localised to ~1e-9: same end state.
+    let (a, b) = (coarse.records.last().unwrap(), fine.records.last().unwrap());
+    assert!(
+        (a.load - b.load).abs() < 1e-8 * a.load,
+        "{} vs {}",
+        a.load,
+        b.load
+    );
+    assert!((a.mid_deflection - b.mid_deflection).abs() < 1e-8);
+}
+
+#[test]
+fn max_step_out_of_range_is_refused_naming_the_key() {
+    for bad in ["0.0", "-1.0", "1e9", "nan"] {
+        let e = SceneFile::from_toml(&scene(&format!("max_step = {bad}")))
+            .and_then(|s| s.plan())
+            .unwrap_err();
+        assert!(e.to_string().contains("analysis.max_step"), "{bad}: {e}");
+    }
+}
