@@ -19,6 +19,7 @@
 //! and one subspace iteration (`O(N)` per sweep).
 
 use serde::{Deserialize, Serialize};
+use softbeam_incremental::band::BandMatrix;
 use softbeam_incremental::newton::norm2;
 use softbeam_incremental::{
     solve, Discretisation, Linearisation, LinearisationError, NewtonOptions, SolveError, Stats,
@@ -156,6 +157,8 @@ struct PathState {
     p: f64,
     u: Vec<f64>,
     index: usize,
+    /// The tangent at `(u, p)` from the Newton solve that produced the state.
+    tangent: Option<BandMatrix>,
 }
 
 struct Ctx<'a> {
@@ -167,15 +170,28 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn equilibrium(&self, guess: &[f64], p: f64) -> Result<Vec<f64>, SolveError> {
+    fn equilibrium(
+        &self,
+        guess: &[f64],
+        p: f64,
+    ) -> Result<(Vec<f64>, Option<BandMatrix>), SolveError> {
         let mut st = self.stats.borrow_mut();
-        solve(self.d, guess, p, &self.opts.newton, &mut st).map(|e| e.u)
+        solve(self.d, guess, p, &self.opts.newton, &mut st).map(|e| (e.u, e.tangent))
     }
 
-    fn index(&self, u: &[f64], p: f64) -> Result<usize, CriticalError> {
-        let lin = Linearisation::at(self.d, u, p)
-            .map_err(|source| CriticalError::Linearisation { p, source })?;
+    /// The linearisation of a state, reusing the tangent its Newton solve assembled.
+    fn linearise(&self, s: &PathState) -> Result<Linearisation, LinearisationError> {
         self.stats.borrow_mut().factorisations += 1;
+        match &s.tangent {
+            Some(k) => Ok(Linearisation::from_tangent(k.clone())?),
+            None => Linearisation::at(self.d, &s.u, s.p),
+        }
+    }
+
+    fn index(&self, s: &PathState) -> Result<usize, CriticalError> {
+        let lin = self
+            .linearise(s)
+            .map_err(|source| CriticalError::Linearisation { p: s.p, source })?;
         Ok(lin.stability_index().unwrap_or(usize::MAX))
     }
 
@@ -183,8 +199,13 @@ impl Ctx<'_> {
         // Linear interpolation between the bracketing states as the predictor.
         let t = (p - a.p) / (b.p - a.p);
         let guess: Vec<f64> = a.u.iter().zip(&b.u).map(|(x, y)| x + t * (y - x)).collect();
-        let u = self.equilibrium(&guess, p)?;
-        Ok(PathState { p, u, index: 0 })
+        let (u, tangent) = self.equilibrium(&guess, p)?;
+        Ok(PathState {
+            p,
+            u,
+            index: 0,
+            tangent,
+        })
     }
 }
 
@@ -219,19 +240,20 @@ pub fn critical_points(
         .unwrap_or_else(|| 100.0 * linear.unwrap_or(step0 * 8.0));
     let mut found: Vec<CriticalPoint> = Vec::new();
     let n = d.ndof();
-    let u0 = ctx
+    let (u0, k0) = ctx
         .equilibrium(&vec![0.0; n], 0.0)
         .map_err(|source| CriticalError::Solve {
             p: 0.0,
             source,
             found: Vec::new(),
         })?;
-    let idx0 = ctx.index(&u0, 0.0)?;
     let mut cur = PathState {
         p: 0.0,
         u: u0,
-        index: idx0,
+        index: 0,
+        tangent: k0,
     };
+    cur.index = ctx.index(&cur)?;
     let mut prev: Option<PathState> = None;
     let mut dp = step0;
     let max_step = max_load / 4.0;
@@ -255,8 +277,8 @@ pub fn critical_points(
             None => cur.u.clone(),
         };
         let it0 = ctx.stats.borrow().iterations;
-        let u1 = match ctx.equilibrium(&guess, p1) {
-            Ok(u) => u,
+        let (u1, k1) = match ctx.equilibrium(&guess, p1) {
+            Ok(x) => x,
             Err(e) => {
                 dp *= 0.5;
                 if dp <= 1e-9 * cur.p.abs().max(step0) {
@@ -280,13 +302,14 @@ pub fn critical_points(
             }
         };
         let iters = ctx.stats.borrow().iterations - it0;
-        let idx1 = ctx.index(&u1, p1)?;
-        let next = PathState {
+        let mut next = PathState {
             p: p1,
             u: u1,
-            index: idx1,
+            index: 0,
+            tangent: k1,
         };
-        if idx1 > cur.index {
+        next.index = ctx.index(&next)?;
+        if next.index > cur.index {
             locate(&ctx, &cur, &next, &mut found, count)?;
         }
         prev = Some(std::mem::replace(&mut cur, next));
@@ -327,6 +350,7 @@ fn locate(
         p: s.p,
         u: s.u.clone(),
         index: s.index,
+        tangent: s.tangent.clone(),
     };
     // A single crossing on the scan bracket: Brent on tau directly when tau changes sign there.
     // tau (a Rayleigh quotient in strain form) stays accurate for very slender beams, where the
@@ -357,7 +381,7 @@ fn locate(
                     source,
                     found: found.clone(),
                 })?;
-            m.index = ctx.index(&m.u, pm)?;
+            m.index = ctx.index(&m)?;
             if m.index > lo.index {
                 hi = m;
             } else {
@@ -394,7 +418,7 @@ fn tau(ctx: &Ctx<'_>, lo: &PathState, hi: &PathState, p: f64) -> Result<f64, Cri
             source,
             found: Vec::new(),
         })?;
-    let lin = match Linearisation::at(ctx.d, &s.u, p) {
+    let lin = match ctx.linearise(&s) {
         Ok(l) => l,
         // Exactly singular to working precision: p is the critical load itself.
         Err(LinearisationError::Singular(_)) => return Ok(0.0),
@@ -472,7 +496,8 @@ fn points_at(
             source,
             found: Vec::new(),
         })?;
-    let lin = Linearisation::at(ctx.d, &s.u, p_c)
+    let lin = ctx
+        .linearise(&s)
         .map_err(|source| CriticalError::Linearisation { p: p_c, source })?;
     let modes = lin
         .eigenpairs_near_zero(multiplicity, 1e-12, None)
@@ -548,7 +573,7 @@ fn bisect_index(
                 source,
                 found: found.to_vec(),
             })?;
-        m.index = ctx.index(&m.u, pm)?;
+        m.index = ctx.index(&m)?;
         if m.index > lo.index {
             *hi = m;
         } else {

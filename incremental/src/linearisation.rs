@@ -56,6 +56,12 @@ impl Linearisation {
         Ok(Self { tangent, factor })
     }
 
+    /// Factors an already assembled tangent (e.g. [`crate::Equilibrium::tangent`]).
+    pub fn from_tangent(tangent: BandMatrix) -> Result<Self, SingularTangent> {
+        let factor = Factor::new(&tangent)?;
+        Ok(Self { tangent, factor })
+    }
+
     /// Number of negative eigenvalues of `K` (0: stable).
     pub fn stability_index(&self) -> Option<usize> {
         self.factor.negative_eigenvalues()

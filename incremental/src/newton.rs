@@ -96,6 +96,9 @@ pub struct Equilibrium {
     pub residual: f64,
     /// Iterations used.
     pub iterations: usize,
+    /// The tangent `K(u, p)` at the returned state (assembled by the last evaluation), so that a
+    /// caller can factor it without assembling it again.
+    pub tangent: Option<crate::band::BandMatrix>,
 }
 
 /// `||x||_2`.
@@ -145,6 +148,7 @@ pub fn solve(
                 p,
                 residual: rn,
                 iterations: it,
+                tangent: ev.tangent.take(),
             });
         }
         if it == opts.max_iterations {
@@ -216,6 +220,7 @@ pub fn solve(
                         p,
                         residual: rn,
                         iterations: it + 1,
+                        tangent: ev.tangent.take(),
                     });
                 }
             }
