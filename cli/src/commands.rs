@@ -127,9 +127,10 @@ fn critical_table(c: &CriticalResult) -> String {
     );
     for p in &c.points {
         s += &format!(
-            "mode {}           load p = {:.10e}  (F L^2/EI = {:.10})  stretch {}  {}{}{}\n",
+            "mode {}           load p = {:.10e}  ({} = {:.10})  stretch {}  {}{}{}\n",
             p.mode,
             p.load,
+            c.load_ei_name,
             p.load_ei,
             opt(p.stretch),
             p.kind,

@@ -98,7 +98,7 @@ fn load_displacement(area: &DrawingArea<SVGBackend, Shift>, r: &PathResult) -> D
     chart
         .configure_mesh()
         .x_desc("displacement / L (-)")
-        .y_desc("load F L^2/EI (q L^3/EI for distributed loads) (-)")
+        .y_desc(format!("load {} (-)", r.load_ei_name))
         .draw()
         .map_err(err)?;
     for (i, (name, g)) in curves.iter().enumerate() {
@@ -214,8 +214,8 @@ fn shapes(area: &DrawingArea<SVGBackend, Shift>, r: &PathResult) -> DrawResult<(
             ))
             .map_err(err)?
             .label(format!(
-                "step {}: load F L^2/EI = {:.3}",
-                sh.step, sh.load_ei
+                "step {}: load {} = {:.3}",
+                sh.step, r.load_ei_name, sh.load_ei
             ))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2)));
     }
@@ -270,8 +270,8 @@ pub fn critical_plot(file: &Path, r: &CriticalResult) -> DrawResult<()> {
                 ))
                 .map_err(err)?
                 .label(format!(
-                    "mode {}: p = {:.6e}, F L^2/EI = {:.5}",
-                    p.mode, p.load, p.load_ei
+                    "mode {}: p = {:.6e}, {} = {:.5}",
+                    p.mode, p.load, r.load_ei_name, p.load_ei
                 ))
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2))
@@ -382,8 +382,16 @@ pub fn sweep_plot(
             chart.draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
         }
         .map_err(err)?;
-        anno.label(s.name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2)));
+        // The legend sample is dashed like the curve (dash 7, gap 4; gap 0 draws it solid).
+        let gap = if s.dashed { 4 } else { 0 };
+        anno.label(s.name.clone()).legend(move |(x, y)| {
+            plotters::element::DashedPathElement::new(
+                vec![(x, y), (x + 24, y)],
+                7,
+                gap,
+                c.stroke_width(2),
+            )
+        });
         if p.len() <= 40 {
             chart
                 .draw_series(p.iter().map(|&q| Circle::new(q, 3, c.filled())))

@@ -66,6 +66,8 @@ pub struct CriticalValue {
 /// The result of a critical analysis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CriticalResult {
+    /// The name of `load_ei`: `F L^2/EI` (end and point forces) or `q L^3/EI` (distributed).
+    pub load_ei_name: &'static str,
     /// `analytic` or `discrete`.
     pub method: &'static str,
     /// Elements (discrete only).
@@ -123,6 +125,8 @@ pub struct Shape {
 /// The result of a path or post-buckling analysis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PathResult {
+    /// The name of `load_ei`: `F L^2/EI` (end and point forces) or `q L^3/EI` (distributed).
+    pub load_ei_name: &'static str,
     /// `path` or `post-buckling`.
     pub kind: &'static str,
     /// Law name.
@@ -216,6 +220,15 @@ impl Plan {
         }
     }
 
+    /// `F L^2/EI` or, for a distributed load parameter, `q L^3/EI`.
+    fn load_ei_name(&self) -> &'static str {
+        if self.distributed {
+            "q L^3/EI"
+        } else {
+            "F L^2/EI"
+        }
+    }
+
     /// `P / P_slab - 1` for a column scene with a slab analogue (`None` otherwise, and for the
     /// slab itself). `load` is `P / (mu B H)`.
     fn model_error(&self, load: f64, mode: u32) -> Option<f64> {
@@ -281,6 +294,7 @@ impl Plan {
             }
         }
         Ok(CriticalResult {
+            load_ei_name: self.load_ei_name(),
             method: "analytic",
             elements: None,
             order: None,
@@ -369,6 +383,7 @@ impl Plan {
             .collect();
         let sc = d.scene();
         Ok(CriticalResult {
+            load_ei_name: self.load_ei_name(),
             method: "discrete",
             elements: Some(sc.resolution.elements),
             order: Some(sc.resolution.order),
@@ -506,6 +521,7 @@ impl Plan {
             .collect();
         let sc = d.scene();
         Ok(PathResult {
+            load_ei_name: self.load_ei_name(),
             kind,
             law: self.model.name(),
             slenderness: self.slenderness,
