@@ -367,27 +367,11 @@ fn locate(
         // short enough for the test function to be monotone, or until it collapses (a
         // multiple eigenvalue crossing at one load).
         let mut hi = copy(b);
-        for _ in 0..200 {
+        bisect_index(ctx, &mut lo, &mut hi, found, |lo, hi| {
             let width = hi.p - lo.p;
             let single = hi.index == lo.index + 1;
-            if (single && width <= 1e-3 * hi.p.abs()) || width <= rtol * hi.p.abs() {
-                break;
-            }
-            let pm = 0.5 * (lo.p + hi.p);
-            let mut m = ctx
-                .state(&lo, &hi, pm)
-                .map_err(|source| CriticalError::Solve {
-                    p: pm,
-                    source,
-                    found: found.clone(),
-                })?;
-            m.index = ctx.index(&m)?;
-            if m.index > lo.index {
-                hi = m;
-            } else {
-                lo = m;
-            }
-        }
+            (single && width <= 1e-3 * hi.p.abs()) || width <= rtol * hi.p.abs()
+        })?;
         let multiplicity = hi.index - lo.index;
         let (p_c, localised) = if multiplicity == 1 {
             match brent_on_tau(ctx, &lo, &hi)? {
@@ -395,8 +379,13 @@ fn locate(
                 None => {
                     // tau did not bracket (another eigenvalue nearer zero): bisection on the
                     // index down to rtol.
-                    let p = bisect_index(ctx, &mut lo, &mut hi, rtol, found)?;
-                    (p, (hi.p - lo.p) <= 2.0 * rtol * hi.p.abs())
+                    bisect_index(ctx, &mut lo, &mut hi, found, |lo, hi| {
+                        hi.p - lo.p <= rtol * hi.p.abs()
+                    })?;
+                    (
+                        0.5 * (lo.p + hi.p),
+                        (hi.p - lo.p) <= 2.0 * rtol * hi.p.abs(),
+                    )
                 }
             }
         } else {
@@ -554,15 +543,18 @@ fn points_at(
         .collect())
 }
 
+/// Bisection on the stability index: halves `[lo, hi]` (one Newton solve from the bracketing
+/// states and one factorisation per step) until `done(lo, hi)` or 200 steps, keeping
+/// `index(lo) < index(hi)`.
 fn bisect_index(
     ctx: &Ctx<'_>,
     lo: &mut PathState,
     hi: &mut PathState,
-    rtol: f64,
     found: &[CriticalPoint],
-) -> Result<f64, CriticalError> {
+    done: impl Fn(&PathState, &PathState) -> bool,
+) -> Result<(), CriticalError> {
     for _ in 0..200 {
-        if hi.p - lo.p <= rtol * hi.p.abs() {
+        if done(lo, hi) {
             break;
         }
         let pm = 0.5 * (lo.p + hi.p);
@@ -580,5 +572,5 @@ fn bisect_index(
             *lo = m;
         }
     }
-    Ok(0.5 * (lo.p + hi.p))
+    Ok(())
 }

@@ -180,6 +180,16 @@ fn no_critical_point_below_the_law_threshold_is_a_typed_outcome() {
     let d = Discretisation::new(&sc).unwrap();
     let e = critical_points(&d, 1, &CriticalOptions::default()).unwrap_err();
     assert!(!e.to_string().contains("NaN"), "{e}");
+    // The scan ends without a single critical point, and says how far it searched.
+    match &e {
+        crate::critical::CriticalError::NotFound {
+            found, searched_to, ..
+        } => assert!(
+            found.is_empty() && searched_to.is_finite() && *searched_to > 0.0,
+            "{e}"
+        ),
+        other => panic!("expected NotFound, got {other}"),
+    }
 }
 
 /// Clamped-free column under its own weight (axial dead load per reference length towards the

@@ -135,10 +135,17 @@ pub fn evaluate_discrete(
         Err(e) => Err((0, e.to_string())),
     };
     let finite = |x: f64| x.is_finite().then_some(x);
-    let (stretch, load, outcome) = match found {
+    let (stretch, strain, load, outcome) = match found {
         Ok(pts) => match pts.get(mode as usize - 1) {
-            Some(c) => (finite(c.stretch_mid), finite(c.p), "ok".to_string()),
+            // strain_mid is 1 - a without cancellation (1 - stretch would lose it at large L/H).
+            Some(c) => (
+                finite(c.stretch_mid),
+                finite(c.strain_mid),
+                finite(c.p),
+                "ok".to_string(),
+            ),
             None => (
+                None,
                 None,
                 None,
                 format!("no critical point of mode {mode} found"),
@@ -149,7 +156,7 @@ pub fn evaluate_discrete(
                 Err(e) => e.to_string(),
                 Ok(_) => format!("{msg} ({n} of {mode} modes)"),
             };
-            (None, None, why)
+            (None, None, None, why)
         }
     };
     let error_vs_slab = load.and_then(|p| {
@@ -164,7 +171,7 @@ pub fn evaluate_discrete(
         slenderness,
         critical_stretch: stretch,
         critical_load: load,
-        critical_strain: stretch.map(|a| 1.0 - a),
+        critical_strain: strain,
         error_vs_slab,
         outcome,
         method: "discrete",
