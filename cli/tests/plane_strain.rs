@@ -156,4 +156,47 @@ fn bad_plane_strain_input_exits_2_naming_the_key() {
         &with("law = \"plane-strain\"", "law = \"timoshenko\""),
         "resolution.thickness_elements",
     );
+    // Grading: below 1, above 1e4, NaN, and for a beam law.
+    for g in ["0.5", "2e4", "nan"] {
+        assert_key_error(
+            &with("order = 2 ", &format!("grading = {g}\norder = 2 ")),
+            "resolution.grading",
+        );
+    }
+    assert_key_error(
+        &with("law = \"plane-strain\"", "law = \"timoshenko\"")
+            .replace("thickness_elements = 2", "grading = 8.0"),
+        "resolution.grading",
+    );
+}
+
+#[test]
+fn grading_concentrates_elements_at_the_bonded_face() {
+    // The bonded cantilever L/H = 20 to F L^2/EI = 10 on 40 x 2 elements: graded 8:1
+    // towards the bonded face, its tip deflection is closer to the independent NGSolve value
+    // v/L = -0.814137 (docs/theory.md) than on the uniform mesh (measured: uniform 4.1e-4,
+    // graded 9.3e-5 off), so the key reaches the mesh.
+    let base = std::fs::read_to_string(example("plane-strain-cantilever.toml"))
+        .unwrap()
+        .replace("slenderness = 5.0", "slenderness = 20.0")
+        .replace("max_load_ei = 1.0 ", "max_load_ei = 10.0 ")
+        .replace("elements = 10 ", "elements = 40 ");
+    let tip = |scene: &str| -> f64 {
+        let dir = std::env::temp_dir().join(format!("softbeam-psgrad-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("s{}.toml", scene.len()));
+        std::fs::write(&path, scene).unwrap();
+        let o = bin(&["run", path.to_str().unwrap(), "--format", "csv"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        let last = out.lines().last().unwrap().to_string();
+        last.split(',').nth(4).unwrap().parse().unwrap()
+    };
+    let uniform = tip(&base);
+    let graded = tip(&base.replace("order = 2 ", "grading = 8.0\norder = 2 "));
+    let reference = -0.814137;
+    assert!(
+        (graded - reference).abs() < 0.5 * (uniform - reference).abs(),
+        "graded {graded}, uniform {uniform}"
+    );
 }

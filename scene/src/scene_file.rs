@@ -29,6 +29,8 @@
 //! elements = 64        # along the axis (plane-strain default: 4 L/H, at least 8)
 //! order = 2            # plane-strain: must be 2
 //! # thickness_elements = 4   (plane-strain only: Q2 elements across, 1..=512)
+//! # grading = 1.0            (plane-strain only: longest / shortest element along the axis,
+//! #                          #  graded towards bonded faces, 1..=1e4)
 //! ```
 //!
 //! Supports constrain `x, y` and the cross-section rotation `phi`: `clamped` all three,
@@ -289,6 +291,12 @@ pub struct ResolutionSpec {
     /// `plane-strain` only: Q2 elements across the thickness, `1..=512` (default 4).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thickness_elements: Option<i64>,
+    /// `plane-strain` only: geometric grading of the elements along the axis towards bonded
+    /// (`clamped`) faces, the ratio of the longest to the shortest element, `1..=1e4`
+    /// (default 1: uniform). The corners of a bonded face are singular; grading concentrates
+    /// elements there (a mesh without a bonded face is uniform whatever this says).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grading: Option<f64>,
 }
 
 /// Accepted support names.
@@ -363,7 +371,7 @@ fn schema(path: &str) -> Option<&'static [&'static str]> {
             "max_step",
             "tolerance",
         ],
-        "resolution" => &["elements", "thickness_elements", "order"],
+        "resolution" => &["elements", "thickness_elements", "order", "grading"],
         _ => return None,
     })
 }
@@ -1087,9 +1095,20 @@ impl SceneFile {
                     ));
                 }
             }
+            let grading = r.grading.unwrap_or(1.0);
+            if !(1.0..=softbeam_incremental::strip::MAX_GRADING).contains(&grading) {
+                return Err(invalid(
+                    "resolution.grading",
+                    grading,
+                    format!(
+                        "must be in [1, {:e}] (longest / shortest element along the axis)",
+                        softbeam_incremental::strip::MAX_GRADING
+                    ),
+                ));
+            }
             let strip = softbeam_incremental::StripResolution {
                 thickness_elements: ny,
-                ..Default::default()
+                grading,
             };
             (nx, Some(strip))
         } else {
@@ -1098,6 +1117,13 @@ impl SceneFile {
                     "resolution.thickness_elements",
                     ny,
                     "applies only to beam.law = \"plane-strain\" (beams have no thickness mesh)",
+                ));
+            }
+            if let Some(g) = r.grading {
+                return Err(invalid(
+                    "resolution.grading",
+                    g,
+                    "applies only to beam.law = \"plane-strain\" (beam elements are uniform)",
                 ));
             }
             let elements = int_in(

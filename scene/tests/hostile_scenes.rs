@@ -77,6 +77,7 @@ const KEYS: &[&str] = &[
     "resolution.elements",
     "resolution.thickness_elements",
     "resolution.order",
+    "resolution.grading",
 ];
 
 /// The key an error message names in its key slot: `invalid KEY = ...`, `unknown key
