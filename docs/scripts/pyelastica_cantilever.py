@@ -155,7 +155,10 @@ def main():
     p.add_argument("--ramp-time", type=float, default=0.0,
                    help="EndpointForces ramp_up_time, s (0: a step load; at least one dt)")
     p.add_argument("--tol", type=float, default=1.0e-5,
-                   help="stop when |v(t) - v(t - check)| <= tol |v(t)|, check = --check-every")
+                   help="stop when |v(t) - v(t - check)| <= tol |v(t)|, check = --check-every "
+                        "(0: run to --final-time)")
+    p.add_argument("--stop-checks", type=int, default=2,
+                   help="consecutive quiet check intervals needed to stop (default 2)")
     p.add_argument("--check-every", type=float, default=None,
                    help="s between stop checks (default 1/damping, the damper's time constant)")
     p.add_argument("--clamp", choices=("node", "centre"), default="node",
@@ -165,6 +168,8 @@ def main():
                    help="multiply EA and GA (1: the plane-strain strip; large: near-inextensible)")
     p.add_argument("--ref-v", type=float, default=None,
                    help="converged v/L of this rod (e.g. softbeam's `linear` law) for a second error")
+    p.add_argument("--history", default=None,
+                   help="write t, u/L, v/L, theta at every check to this CSV (for tuning)")
     p.add_argument("--no-elastica", action="store_true", help="skip the mpmath reference")
     args = p.parse_args()
 
@@ -183,23 +188,37 @@ def main():
 
     check_every = args.check_every if args.check_every else 1.0 / args.damping
     steps_per_check = max(1, int(round(check_every / args.dt)))
-    n_max = int(np.ceil(args.final_time / args.dt))
+    n_max = int(round(args.final_time / args.dt))
 
     t0 = time.perf_counter()
     t = np.float64(0.0)
     dt = np.float64(args.dt)
     v_prev = None
     step = 0
+    hist = open(args.history, "w") if args.history else None
+    if hist:
+        hist.write("t,u,v,theta\n")
     converged = False
+    unstable = False
+    quiet = 0
     while step < n_max:
         chunk = min(steps_per_check, n_max - step)
         for _ in range(chunk):
             t = stepper.step(sim, t, dt)
         step += chunk
         u, v, th = tip_values(rod, L)
-        if not np.isfinite(v):
+        if hist:
+            hist.write(f"{float(t):.6f},{u:.12f},{v:.12f},{th:.12f}\n")
+        if not (np.isfinite(v) and abs(v) <= 1.0 and abs(u) <= 2.0):
+            unstable = True  # the explicit scheme blew up: dt above its stability limit
             break
+        # Stop rule: the tip moved less than tol |v| over each of the last --stop-checks check
+        # intervals (one small change alone can be a turning point of the damped oscillation).
         if v_prev is not None and abs(v - v_prev) <= args.tol * abs(v):
+            quiet += 1
+        else:
+            quiet = 0
+        if args.tol > 0 and quiet >= args.stop_checks:
             converged = True
             break
         v_prev = v
@@ -211,7 +230,8 @@ def main():
           f"dt = {args.dt:g} s, damping = {args.damping:g} 1/s, stiff_factor = {args.stiff_factor:g}, "
           f"clamp = {args.clamp}")
     print(f"stopped at t = {float(t):.4g} s after {step} steps: "
-          f"{'converged' if converged else 'NOT converged'} (tol {args.tol:g} per {check_every:g} s)")
+          f"{'converged' if converged else 'UNSTABLE (dt too large)' if unstable else 'NOT converged'} "
+          f"(tol {args.tol:g} per {check_every:g} s, {args.stop_checks} checks in a row)")
     print(f"tip: u/L = {u:.10f}  v/L = {v:.10f}  theta = {th:.10f} rad")
     if not args.no_elastica:
         ur, vr, thr = elastica_reference(args.load_ei)
@@ -224,7 +244,8 @@ def main():
           f"{t_first:.2f} s, time stepping {wall:.2f} s ({step} steps, "
           f"{1e6 * wall / max(step, 1):.1f} us/step)")
     print(f"RESULT load={args.load_ei} n={args.elements} dt={args.dt:g} damping={args.damping:g} "
-          f"K={args.stiff_factor:g} clamp={args.clamp} t={float(t):.5g} steps={step} conv={int(converged)} "
+          f"K={args.stiff_factor:g} clamp={args.clamp} check={check_every:g} tol={args.tol:g} "
+          f"m={args.stop_checks} t={float(t):.5g} steps={step} conv={int(converged)} unstable={int(unstable)} "
           f"u={u:.12f} v={v:.12f} theta={th:.12f} wall={wall:.3f}")
 
 
