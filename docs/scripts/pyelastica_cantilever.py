@@ -190,7 +190,7 @@ def main():
     steps_per_check = max(1, int(round(check_every / args.dt)))
     n_max = int(round(args.final_time / args.dt))
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     t = np.float64(0.0)
     dt = np.float64(args.dt)
     v_prev = None
@@ -222,7 +222,7 @@ def main():
             converged = True
             break
         v_prev = v
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     u, v, th = tip_values(rod, L)
 
     print(f"pyelastica {VERSION}, numpy {np.__version__}, numba {numba.__version__}")
@@ -241,12 +241,12 @@ def main():
     if args.ref_v is not None:
         print(f"error vs ref v/L = {args.ref_v:.10f}: {abs(v - args.ref_v) / abs(args.ref_v):.3e}")
     print(f"wall time: import {T_IMPORT:.2f} s, build {t_build:.2f} s, first step (JIT) "
-          f"{t_first:.2f} s, time stepping {wall:.2f} s ({step} steps, "
+          f"{t_first:.2f} s, time stepping {wall:.2f} s wall, {cpu:.2f} s CPU ({step} steps, "
           f"{1e6 * wall / max(step, 1):.1f} us/step)")
     print(f"RESULT load={args.load_ei} n={args.elements} dt={args.dt:g} damping={args.damping:g} "
           f"K={args.stiff_factor:g} clamp={args.clamp} check={check_every:g} tol={args.tol:g} "
           f"m={args.stop_checks} t={float(t):.5g} steps={step} conv={int(converged)} unstable={int(unstable)} "
-          f"u={u:.12f} v={v:.12f} theta={th:.12f} wall={wall:.3f}")
+          f"u={u:.12f} v={v:.12f} theta={th:.12f} wall={wall:.3f} cpu={cpu:.3f}")
 
 
 if __name__ == "__main__":
