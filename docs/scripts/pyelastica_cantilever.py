@@ -27,9 +27,13 @@ The first bending mode has omega_1 = 3.516 sqrt(EI/(rho A L^4)) = 0.64 rad/s; th
 is limited by the shear mode sqrt(GA/(rho I)) = 1.1e4 rad/s (independent of the mesh), so the
 explicit scheme needs ~1e5 steps per period of the mode that settles last.
 
+The defaults are the README row for F L^2/EI = 2; the row for 10 is
+    --load-ei 10 --elements 80 --dt 1e-4 --damping 2.5 --tol 3e-5
+(settings and their tuning: docs/scripts/pyelastica_results.md). --clamp node is the set-up of
+PyElastica's documentation (first-order accurate, see build()).
+
 Run (not in CI; needs `pip install pyelastica mpmath`), single-threaded:
-    NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python3 docs/scripts/pyelastica_cantilever.py \
-        --load-ei 2 --elements 40 --dt 1e-4 --damping 1.3 --final-time 60
+    NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python3 docs/scripts/pyelastica_cantilever.py
 """
 import argparse
 import os
@@ -148,8 +152,9 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--load-ei", type=float, default=2.0, help="F L^2 / EI (default 2)")
     p.add_argument("--slenderness", type=float, default=100.0, help="L/H (default 100)")
-    p.add_argument("--elements", type=int, default=40, help="number of rod elements")
-    p.add_argument("--dt", type=float, default=1.0e-4, help="time step, s")
+    p.add_argument("--elements", type=int, default=64, help="number of rod elements (default 64)")
+    p.add_argument("--dt", type=float, default=1.1e-4,
+                   help="time step, s (default 1.1e-4; PositionVerlet blows up at 1.5e-4 with 64)")
     p.add_argument("--damping", type=float, default=1.3, help="uniform_damping_constant, 1/s")
     p.add_argument("--final-time", type=float, default=60.0, help="largest simulated time, s")
     p.add_argument("--ramp-time", type=float, default=0.0,
@@ -159,9 +164,9 @@ def main():
                         "(0: run to --final-time)")
     p.add_argument("--stop-checks", type=int, default=2,
                    help="consecutive quiet check intervals needed to stop (default 2)")
-    p.add_argument("--check-every", type=float, default=None,
-                   help="s between stop checks (default 1/damping, the damper's time constant)")
-    p.add_argument("--clamp", choices=("node", "centre"), default="node",
+    p.add_argument("--check-every", type=float, default=1.0,
+                   help="s between stop checks (default 1)")
+    p.add_argument("--clamp", choices=("node", "centre"), default="centre",
                    help="node: rod from x = 0, OneEndFixedBC on node 0 / element 0 (documented); "
                         "centre: rod from x = -h/2, the held element centred on the clamp")
     p.add_argument("--stiff-factor", type=float, default=1.0,
@@ -186,7 +191,7 @@ def main():
     sim, rod, L = build(args)
     stepper = ea.PositionVerlet()
 
-    check_every = args.check_every if args.check_every else 1.0 / args.damping
+    check_every = args.check_every
     steps_per_check = max(1, int(round(check_every / args.dt)))
     n_max = int(round(args.final_time / args.dt))
 
