@@ -128,6 +128,27 @@ pub fn determinants(r: &Reference, geo: &Geometry, ue: &[f64; NU]) -> [f64; 9] {
     d
 }
 
+/// The smallest principal stretch (smallest singular value of `F`) at the element's Gauss
+/// points: `sqrt` of the smaller eigenvalue of `C = F^T F`.
+pub fn min_principal_stretch(r: &Reference, geo: &Geometry, ue: &[f64; NU]) -> f64 {
+    let mut m = f64::INFINITY;
+    for g in 0..9 {
+        let f = deformation(r, g, geo, ue);
+        let (c11, c12, c22) = (
+            f[0] * f[0] + f[2] * f[2],
+            f[0] * f[1] + f[2] * f[3],
+            f[1] * f[1] + f[3] * f[3],
+        );
+        let half_tr = 0.5 * (c11 + c22);
+        let det = (f[0] * f[3] - f[1] * f[2]).powi(2);
+        // lambda_min = det / lambda_max, without the cancellation of half_tr - sqrt(...).
+        let lmax = half_tr + (0.25 * (c11 - c22).powi(2) + c12 * c12).sqrt();
+        let lmin = if lmax > 0.0 { det / lmax } else { 0.0 };
+        m = m.min(lmin.max(0.0).sqrt());
+    }
+    m
+}
+
 /// Element Lagrangian, gradient `ge` (length [`NL`]: 18 displacement then 3 pressure dofs)
 /// and Hessian `ke` (row-major `NL x NL`), each only if the slice is given.
 pub fn evaluate(

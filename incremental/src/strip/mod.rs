@@ -54,6 +54,15 @@ pub const MAX_ACROSS: usize = 512;
 pub const MAX_ELEMENTS: usize = 1_000_000;
 /// Admissible slenderness `L / H`.
 pub const SLENDERNESS_RANGE: (f64, f64) = (1e-2, 1e4);
+/// The principal stretch below which the Q2 / P1-disc element's spurious compressed-element
+/// instabilities (mesh-scale modes that do not converge with refinement, a known weakness of
+/// mixed elements that satisfy `det F = 1` only weakly) were observed: the slab between
+/// platens at `L/H = 5`, mode 3, 4 elements across, finds a spurious critical load at a
+/// principal stretch of about 0.78 on square elements (20 along) and 0.78 on 48 along, none
+/// on 96 along (elements 5:1 across); issue 10's notes. A strip result at a state whose
+/// smallest principal stretch is below this is reported as not verified.
+pub const SPURIOUS_ONSET_STRETCH: f64 = 0.8;
+
 /// Largest grading ratio.
 pub const MAX_GRADING: f64 = 1e4;
 
@@ -840,42 +849,33 @@ impl StripDiscretisation {
 
     /// False when `u_new` has a non-positive (or non-finite) `det F` at a Gauss point or a
     /// node of some element (an element inverted between Gauss points).
+    /// The smallest principal stretch of `F` over every Gauss point of the mesh (1 in the
+    /// reference state; below [`SPURIOUS_ONSET_STRETCH`] the Q2 / P1-disc element's own
+    /// compressed-element instabilities can appear, see there).
+    pub fn min_principal_stretch(&self, u: &[f64]) -> f64 {
+        self.elements
+            .iter()
+            .map(|el| {
+                let (ue, _) = self.gather(el, u);
+                element::min_principal_stretch(&self.reference, &el.geo, &ue)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether `u_new` is inside the discrete problem's domain: `det F > 0` at every Gauss
+    /// point, where the energy is evaluated. The Q2 interpolant's `det F` at the element
+    /// nodes is not checked: at the singular compressed corner of a bonded face it turns
+    /// negative at the corner node while every Gauss point, the energy and Newton's iterates
+    /// are regular (measured on the bonded cantilever L/H = 5, 40 x 8 graded 8:1: nodal
+    /// `det F <= 0` from F L^2/EI = 2.6 on, smallest Gauss-point principal stretch 0.47 there),
+    /// and stopping there stopped paths at a mesh-dependent load that was not a property of
+    /// the strip.
     pub fn step_is_continuous(&self, _u_old: &[f64], u_new: &[f64]) -> bool {
-        let corners: [(f64, f64); 9] = [
-            (-1.0, -1.0),
-            (0.0, -1.0),
-            (1.0, -1.0),
-            (-1.0, 0.0),
-            (0.0, 0.0),
-            (1.0, 0.0),
-            (-1.0, 1.0),
-            (0.0, 1.0),
-            (1.0, 1.0),
-        ];
         self.elements.iter().all(|el| {
             let (ue, _) = self.gather(el, u_new);
-            let gauss_ok = element::determinants(&self.reference, &el.geo, &ue)
+            element::determinants(&self.reference, &el.geo, &ue)
                 .iter()
-                .all(|d| *d > 0.0 && d.is_finite());
-            gauss_ok
-                && corners.iter().all(|&(xi, eta)| {
-                    let (nx, dx) = crate::shape::lagrange(2, xi);
-                    let (ny, dy) = crate::shape::lagrange(2, eta);
-                    let mut f = [1.0, 0.0, 0.0, 1.0];
-                    for kk in 0..3 {
-                        for i in 0..3 {
-                            let a = i + 3 * kk;
-                            let gx = dx[i] * ny[kk] * 2.0 / el.geo.hx;
-                            let gy = nx[i] * dy[kk] * 2.0 / el.geo.hy;
-                            f[0] += ue[2 * a] * gx;
-                            f[1] += ue[2 * a] * gy;
-                            f[2] += ue[2 * a + 1] * gx;
-                            f[3] += ue[2 * a + 1] * gy;
-                        }
-                    }
-                    let det = f[0] * f[3] - f[1] * f[2];
-                    det > 0.0 && det.is_finite()
-                })
+                .all(|d| *d > 0.0 && d.is_finite())
         })
     }
 

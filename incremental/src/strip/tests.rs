@@ -741,3 +741,38 @@ fn explore_cantilever_index() {
         );
     }
 }
+
+#[test]
+#[ignore = "exploration: smallest principal stretch along bonded cantilever paths"]
+fn explore_cantilever_min_stretch() {
+    for (s, nx, ny) in [(5.0, 20, 4), (5.0, 40, 8), (10.0, 80, 8)] {
+        let mut c = StripConfig::new(s, FaceSupport::Bonded, FaceSupport::Free, nx, ny);
+        c.grading = 8.0;
+        c.loads.push((
+            StripLoad::EndForce {
+                end: End::Right,
+                force: [0.0, -1.0],
+            },
+            false,
+        ));
+        let d = StripDiscretisation::new(&c).unwrap();
+        let mut u = vec![0.0; d.ndof()];
+        for j in 1..=100 {
+            let load_ei = 0.1 * j as f64;
+            match newton(&d, u.clone(), load_ei / (3.0 * s * s), 1e-10) {
+                Ok(v) => u = v,
+                Err(e) => {
+                    println!("L/H {s} {nx}x{ny}: Newton fails at F L^2/EI {load_ei:.1}: {e}");
+                    break;
+                }
+            }
+            if j % 5 == 0 || !d.step_is_continuous(&u, &u) {
+                println!(
+                    "L/H {s} {nx}x{ny}: F L^2/EI {load_ei:.1}: min stretch {:.4}, continuous {}",
+                    d.min_principal_stretch(&u),
+                    d.step_is_continuous(&u, &u)
+                );
+            }
+        }
+    }
+}
