@@ -45,8 +45,12 @@
 //!
 //! # Model error
 //!
-//! Against the reference, in this order: (1) the exact slab's closed form where it is exact
-//! (the critical loads of the pinned column between platens, theory Sec. 9); (2) the
+//! Against the reference, in this order: (1) the exact slab's closed form where it is exact:
+//! the critical loads of the closed-form pinned column (`pinned` + axial `sliding`, whose
+//! reference is the slab between platens, theory Sec. 9.3) and of the platen column
+//! (`platen` at both ends, one scaled axial compressive end force: the slab is the exact
+//! strip between platens for every mode, theory Sec. 9.2 and 14; the beam laws' platen column
+//! buckles in its sway mode at the pinned load `k L = n pi`); (2) the
 //! plane-strain strip (`beam.law = "plane-strain"`) on the levels `2s x 2`, `4s x 4`,
 //! `8s x 8` Q2 elements (`s = ceil(L/H)`), the finest being the reference with its own error
 //! estimated from the two finer levels as above (nominal order 2: the corners of bonded faces
@@ -165,6 +169,11 @@ pub struct Choice {
     /// The chosen run's result.
     #[serde(skip)]
     pub result: RunResult,
+    /// The scene as chosen: the input scene with the chosen `beam.law`, `[resolution]` and
+    /// (critical scenes) `analysis.method`, `analysis.tolerance` removed. Running it gives
+    /// [`Choice::result`] again; a sweep runs it at the points where it reuses the choice.
+    #[serde(skip)]
+    pub scene: toml::Table,
     /// Each candidate law's model-error estimate (upper estimate at the level that decided
     /// it; `None` where no level of the ladder could estimate it).
     pub law_errors: Vec<(&'static str, Option<f64>)>,
@@ -437,9 +446,8 @@ impl Runner<'_> {
         sample
     }
 
-    /// The plane-strain strip at `nx x ny` Q2 elements: `Err` with the reason if it fails.
-    fn strip(&mut self, nx: usize, ny: usize) -> Result<Sample, String> {
-        self.runs += 1;
+    /// The scene of the plane-strain strip at `nx x ny` Q2 elements.
+    fn strip_variant(&self, nx: usize, ny: usize) -> toml::Table {
         let mut t = self.variant((LawKind::TimoshenkoExact, Some((nx, 2))));
         set(
             &mut t,
@@ -453,6 +461,13 @@ impl Runner<'_> {
             "thickness_elements",
             toml::Value::Integer(ny as i64),
         );
+        t
+    }
+
+    /// The plane-strain strip at `nx x ny` Q2 elements: `Err` with the reason if it fails.
+    fn strip(&mut self, nx: usize, ny: usize) -> Result<Sample, String> {
+        self.runs += 1;
+        let t = self.strip_variant(nx, ny);
         let sf = SceneFile::from_table(&t).map_err(|e| e.to_string())?;
         let plan = sf.plan().map_err(|e| e.to_string())?;
         let unknowns = plan
@@ -475,6 +490,42 @@ impl Runner<'_> {
         let sf = SceneFile::from_table(&self.variant((law, Some((n, p))))).ok()?;
         let plan = sf.plan().ok()?;
         Some(Discretisation::new(plan.scene.as_ref()?).ok()?.ndof())
+    }
+}
+
+/// Where the slab's closed form is the exact reference of a critical scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ExactCase {
+    /// The closed-form pinned column (`pinned` + axial `sliding`): its reference is the slab
+    /// between platens (theory Sec. 9.3).
+    Pinned,
+    /// The platen column (`platen` + `platen`): the slab between platens is the exact answer
+    /// for every mode (theory Sec. 9.2, 14), and the beam laws' platen column buckles in the
+    /// sway mode at the pinned load (`k L = n pi`).
+    Platen,
+}
+
+/// The platen column's load scale (`P = scale p`): supports `platen` at both ends and one
+/// scaled (not fixed) axial compressive end force, at either end. `None` for any other scene.
+fn platen_column(plan: &crate::scene_file::Plan) -> Option<f64> {
+    use softbeam_incremental::{End, LoadKind, Support};
+    let sc = plan.scene.as_ref()?;
+    if !(matches!(sc.left, Support::Platen) && matches!(sc.right, Support::Platen)) {
+        return None;
+    }
+    let [load] = sc.loads.as_slice() else {
+        return None;
+    };
+    let LoadKind::EndForce { end, force } = load.kind else {
+        return None;
+    };
+    if load.fixed || force[1] != 0.0 {
+        return None;
+    }
+    match end {
+        End::Right if force[0] < 0.0 => Some(-force[0]),
+        End::Left if force[0] > 0.0 => Some(force[0]),
+        _ => None,
     }
 }
 
@@ -556,8 +607,15 @@ pub fn choose(
     };
 
     // The reference.
-    let exact_ref = match (kind, plan.column) {
+    let exact_scale = match (kind, plan.column) {
         (Kind::Critical, Some((softbeam_incremental::ColumnSupports::Pinned, scale))) => {
+            Some((scale, ExactCase::Pinned))
+        }
+        (Kind::Critical, _) => platen_column(&plan).map(|scale| (scale, ExactCase::Platen)),
+        _ => None,
+    };
+    let exact_ref = match exact_scale {
+        Some((scale, _)) => {
             let (mode, count) = match plan.analysis {
                 crate::scene_file::AnalysisPlan::Critical { mode, count, .. } => (mode, count),
                 _ => (1, 1),
@@ -661,7 +719,13 @@ pub fn choose(
     }
     let (reference, ref_q, ref_err) = match (exact_ref, strip_ref.as_ref()) {
         (Some(q), _) => (
-            "the exact slab's closed form (pinned column between platens)".to_string(),
+            match exact_scale.map(|(_, c)| c) {
+                Some(ExactCase::Platen) => {
+                    "the exact slab's closed form (platen column: exact between platens, theory Sec. 9.2 and 14)"
+                }
+                _ => "the exact slab's closed form (pinned column between platens)",
+            }
+            .to_string(),
             q,
             0.0,
         ),
@@ -862,6 +926,7 @@ pub fn choose(
                     )
                 },
                 result: smp.result,
+                scene: runner.strip_variant(strip_levels[jj].0, strip_levels[jj].1),
                 law_errors,
                 runs: runner.runs,
                 seconds: start.elapsed().as_secs_f64(),
@@ -925,10 +990,50 @@ pub fn choose(
         rule: RULE,
         outcome,
         result: sample.result,
+        scene: runner.variant(key),
         law_errors,
         runs: runner.runs,
         seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+impl SceneFile {
+    /// The scene as a TOML table (the form [`choose`] and the sweeps work on).
+    pub fn to_table(&self) -> Result<toml::Table, RunError> {
+        toml::Table::try_from(self)
+            .map_err(|e| RunError::Runtime(format!("the scene as a table: {e}")))
+    }
+
+    /// Runs the scene and, when it has `analysis.tolerance = T`, chooses its law and resolution
+    /// first ([`choose`] with [`ChooseOptions::default`]; the law and resolution written in the
+    /// scene are then only the starting point the chooser replaces). Returns the result and the
+    /// choice (`None` without a tolerance: the scene as written). The choice says whether `T`
+    /// was met ([`Choice::met`], [`Choice::outcome`]); the result of an unmet tolerance is the
+    /// chooser's best attempt, not a result within `T`. An invalid tolerance is a
+    /// [`RunError::Input`] naming `analysis.tolerance`.
+    pub fn run_with_choice(&self) -> Result<(RunResult, Option<Choice>), RunError> {
+        self.run_with_choice_opts(&ChooseOptions::default())
+    }
+
+    /// [`SceneFile::run_with_choice`] with the chooser limited by `opts`.
+    pub fn run_with_choice_opts(
+        &self,
+        opts: &ChooseOptions,
+    ) -> Result<(RunResult, Option<Choice>), RunError> {
+        let Some(t) = self.analysis.tolerance else {
+            return Ok((self.plan()?.run()?, None));
+        };
+        let table = self.to_table()?;
+        let c = choose(&table, t, opts).map_err(|e| match e {
+            ChooseError::Tolerance(t) => RunError::Input(crate::SceneFileError::Invalid {
+                key: "analysis.tolerance".into(),
+                value: format!("{t}"),
+                expected: "must be finite and in (0, 1) (relative, e.g. 1e-3)".into(),
+            }),
+            ChooseError::Run(r) => r,
+        })?;
+        Ok((c.result.clone(), Some(c)))
+    }
 }
 
 impl Choice {

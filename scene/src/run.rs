@@ -166,15 +166,29 @@ pub enum RunResult {
 }
 
 impl SceneFile {
-    /// Validates and runs the scene.
+    /// Validates and runs the scene. With `analysis.tolerance = T` the result is computed with
+    /// the cheapest law and resolution meeting `T` ([`crate::choose`]); a tolerance that is
+    /// not met or cannot be verified is an error ([`RunError::Runtime`] with the chooser's
+    /// outcome), never a result. The chosen law, resolution and error estimates are in
+    /// [`SceneFile::run_with_choice`], which also returns an unmet choice's best attempt.
+    /// [`Plan::run`] runs the scene as written, ignoring the tolerance.
     pub fn run(&self) -> Result<RunResult, RunError> {
-        let plan = self.plan()?;
-        plan.run()
+        match self.run_with_choice()? {
+            (_, Some(c)) if !c.met => Err(RunError::Runtime(c.outcome)),
+            (r, _) => Ok(r),
+        }
     }
 
     /// Validates and runs the scene, stopping when `cancel` is set (see
-    /// [`Plan::run_cancellable`]).
+    /// [`Plan::run_cancellable`]). With `analysis.tolerance` the chooser runs as in
+    /// [`SceneFile::run`]; it checks `cancel` only before it starts.
     pub fn run_cancellable(&self, cancel: &AtomicBool) -> Result<RunResult, RunError> {
+        if self.analysis.tolerance.is_some() {
+            if cancel.load(Ordering::SeqCst) {
+                return Err(RunError::Cancelled(None));
+            }
+            return self.run();
+        }
         self.plan()?.run_cancellable(cancel)
     }
 }

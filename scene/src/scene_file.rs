@@ -23,7 +23,8 @@
 //! [analysis]
 //! kind = "path"        # critical | path | post-buckling
 //! max_load = 0.05
-//! # tolerance = 1e-3  # relative: `softbeam run` picks the cheapest law and resolution
+//! # tolerance = 1e-3  # relative: `softbeam run` and `SceneFile::run` pick the cheapest law
+//!                     # and resolution meeting it (`crate::choose`)
 //!
 //! [resolution]
 //! elements = 64        # along the axis (plane-strain default: 4 L/H, at least 8)
@@ -269,9 +270,10 @@ pub struct AnalysisSpec {
     /// `softbeam_bifurcation::continuation`, default 1); smaller values give more points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_step: Option<f64>,
-    /// Relative tolerance `T` in `(0, 1)`: `softbeam run` / `trace` then compute the scene with
-    /// the cheapest law and resolution meeting it ([`crate::choose`]); [`SceneFile::run`]
-    /// itself computes the scene as written.
+    /// Relative tolerance `T` in `(0, 1)`: `softbeam run` / `trace` / `sweep` and
+    /// [`SceneFile::run`] then compute the scene with the cheapest law and resolution meeting
+    /// it ([`crate::choose`]; [`SceneFile::run_with_choice`] also returns the choice and its
+    /// estimates); [`Plan::run`] computes the scene as written.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
 }
