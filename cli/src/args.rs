@@ -90,6 +90,18 @@ pub fn parse_tolerance(s: &str) -> Result<f64, String> {
     }
 }
 
+/// Parses the sampling interval of a sweep with a tolerance: an integer in
+/// `1..=MAX_SAMPLE_EVERY`.
+pub fn parse_sample_every(s: &str) -> Result<usize, String> {
+    let max = softbeam_scene::sweep::MAX_SAMPLE_EVERY;
+    match s.trim().parse::<usize>() {
+        Ok(k) if (1..=max).contains(&k) => Ok(k),
+        _ => Err(format!(
+            "`{s}`: the sampling interval must be an integer in 1..={max} (1: every point is chosen itself)"
+        )),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +143,10 @@ mod tests {
         assert!(parse_elements("0").is_err());
         assert!(parse_elements("1000001").is_err());
         assert_eq!(parse_order("3"), Ok(3));
+        assert_eq!(parse_sample_every("4"), Ok(4));
+        for bad in ["0", "-1", "x", "1000001"] {
+            assert!(parse_sample_every(bad).is_err(), "{bad}");
+        }
         assert!(parse_order("5").is_err());
     }
 }

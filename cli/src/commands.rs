@@ -462,12 +462,47 @@ pub struct SweepArgs<'a> {
     pub resume: bool,
     pub shard: (usize, usize),
     pub plot: Option<&'a Path>,
+    /// `--tolerance T` (else the scene's `analysis.tolerance`).
+    pub tolerance: Option<f64>,
+    /// `--sample-every K`.
+    pub sample_every: Option<usize>,
 }
 
 pub fn sweep_scene(a: SweepArgs<'_>) -> CmdResult {
-    let (name, text) = match a.scene {
-        Some(p) => (p.display().to_string(), read_scene(p)?.0),
-        None => ("default scene".to_string(), DEFAULT_SCENE.to_string()),
+    let (name, text, scene_tol) = match a.scene {
+        Some(p) => {
+            let (text, sf) = read_scene(p)?;
+            (p.display().to_string(), text, sf.analysis.tolerance)
+        }
+        None => ("default scene".to_string(), DEFAULT_SCENE.to_string(), None),
+    };
+    let tol = match (a.tolerance, scene_tol) {
+        (Some(t), _) => Some(t),
+        (None, Some(t)) if !(t.is_finite() && t > 0.0 && t < 1.0) => {
+            return Err((
+                2,
+                format!("error: {name}: analysis.tolerance = {t}: must be finite and in (0, 1) (relative, e.g. 1e-3)"),
+            ))
+        }
+        (None, t) => t,
+    };
+    let tol = match (tol, a.sample_every) {
+        (None, Some(_)) => {
+            return Err((
+                2,
+                "error: --sample-every applies only to a sweep with a tolerance (--tolerance T or analysis.tolerance)".into(),
+            ))
+        }
+        (None, None) => None,
+        (Some(t), k) => {
+            let tol = sweep::Tolerance {
+                tolerance: t,
+                every: k.unwrap_or(sweep::SAMPLE_EVERY),
+                choose: softbeam_cli::choose::ChooseOptions::default(),
+            };
+            sweep::check_tolerance(a.vary, &tol).map_err(|e| (2, format!("error: {e}")))?;
+            Some(tol)
+        }
     };
     let base: toml::Table =
         toml::from_str(&text).map_err(|e| (2, format!("error: {name}: {e}")))?;
@@ -486,7 +521,10 @@ pub fn sweep_scene(a: SweepArgs<'_>) -> CmdResult {
         }
     }
     let kinds = sweep::kinds(&base, a.vary, &pts);
-    let columns = sweep::columns(a.vary, kinds);
+    let columns = match &tol {
+        Some(_) => sweep::tolerance_columns(a.vary, kinds),
+        None => sweep::columns(a.vary, kinds),
+    };
     let format = match a.format {
         RowFormat::Csv => sweep::Format::Csv,
         RowFormat::Jsonl => sweep::Format::Jsonl,
@@ -552,7 +590,7 @@ pub fn sweep_scene(a: SweepArgs<'_>) -> CmdResult {
     let mut rows: Vec<Vec<Value>> = Vec::new();
     let mut failed = 0usize;
     let interrupted = interrupt_flag();
-    let complete = sweep::run_points(&base, a.vary, &todo, kinds, &interrupted, |_, row| {
+    let mut sink = |_: &sweep::Point, row: Vec<Value>| {
         if !row.last().is_none_or(Value::is_null) {
             failed += 1;
         }
@@ -564,8 +602,32 @@ pub fn sweep_scene(a: SweepArgs<'_>) -> CmdResult {
             rows.push(row);
         }
         Ok(())
-    })
-    .map_err(io_err)?;
+    };
+    let (complete, summary) = match &tol {
+        Some(tol) => {
+            let (c, s) = sweep::run_points_tolerance(
+                &base,
+                a.vary,
+                &todo,
+                kinds,
+                tol,
+                &interrupted,
+                &mut sink,
+            )
+            .map_err(io_err)?;
+            (c, Some(s))
+        }
+        None => (
+            sweep::run_points(&base, a.vary, &todo, kinds, &interrupted, &mut sink)
+                .map_err(io_err)?,
+            None,
+        ),
+    };
+    if let Some(s) = &summary {
+        if complete {
+            w.summary(s).map_err(io_err)?;
+        }
+    }
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -589,10 +651,24 @@ pub fn sweep_scene(a: SweepArgs<'_>) -> CmdResult {
             String::new()
         }
     );
+    if let Some(s) = &summary {
+        eprintln!("{}", s.line());
+    }
     if let Some(f) = a.plot {
         sweep_plot(f, a.vary, &columns, &rows, &name)?;
     }
-    Ok(())
+    match summary {
+        Some(s) if s.not_met > 0 => Err((
+            1,
+            format!(
+                "error: tolerance {:e} NOT met at {} of {} points (tolerance_met = false; the reason in tolerance_outcome / error)",
+                s.tolerance,
+                s.not_met,
+                todo.len()
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 fn as_f64(v: &Value) -> Option<f64> {

@@ -168,7 +168,7 @@ enum Command {
     },
     /// Sweep a scene over any of its keys, or the closed-form models over L/H.
     #[command(
-        after_help = "Examples:\n  softbeam sweep examples/pinned-critical.toml --vary beam.law=eb,timoshenko,linear --vary beam.slenderness=2:100:50:log --out sweep.csv --plot sweep.svg\n  softbeam sweep --default --vary beam.slenderness=2:100:10000:log --out big.csv\n  softbeam sweep examples/pinned-post-buckling.toml --vary beam.slenderness=5:20:4 --format jsonl --out post.jsonl --shard 1/2\n  softbeam sweep --model euler,eb,timoshenko,linear,slab --bc pinned --slenderness 2:100:50:log --out sweep.csv\n\nVALUES: a list a,b,c | START:STOP:COUNT | START:STOP:COUNT:log; the cartesian product of all\n--vary options, first one slowest. Keys are dotted scene paths (beam.law, resolution.elements,\nload.0.scale, ...). Rows are written as they complete, in order; --resume skips rows already in\n--out; --shard K/N keeps the points with index % N == K - 1. A failed point is a row with its\nerror. The built-in default scene (--default, or no SCENE and no --model) is\nexamples/pinned-critical.toml."
+        after_help = "Examples:\n  softbeam sweep examples/pinned-critical.toml --vary beam.law=eb,timoshenko,linear --vary beam.slenderness=2:100:50:log --out sweep.csv --plot sweep.svg\n  softbeam sweep --default --vary beam.slenderness=2:100:10000:log --out big.csv\n  softbeam sweep examples/pinned-post-buckling.toml --vary beam.slenderness=5:20:4 --format jsonl --out post.jsonl --shard 1/2\n  softbeam sweep --model euler,eb,timoshenko,linear,slab --bc pinned --slenderness 2:100:50:log --out sweep.csv\n  softbeam sweep examples/pinned-critical.toml --vary beam.slenderness=3:40:12:log --tolerance 1e-2\n\nVALUES: a list a,b,c | START:STOP:COUNT | START:STOP:COUNT:log; the cartesian product of all\n--vary options, first one slowest. Keys are dotted scene paths (beam.law, resolution.elements,\nload.0.scale, ...). Rows are written as they complete, in order; --resume skips rows already in\n--out; --shard K/N keeps the points with index % N == K - 1. A failed point is a row with its\nerror. --tolerance T chooses the law and resolution on the corners and every k-th point\n(--sample-every, default 4) and reuses a choice between sampled points that agree.\nThe built-in default scene (--default, or no SCENE and no --model) is\nexamples/pinned-critical.toml."
     )]
     Sweep {
         /// The scene (TOML); omit for the built-in default scene or the --model form
@@ -194,6 +194,15 @@ enum Command {
         /// Also draw the results to this SVG file (critical load vs the first numeric key)
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// Scene sweeps: relative tolerance T in (0, 1) (or analysis.tolerance in the scene):
+        /// the law and resolution are chosen on a sample of the points and reused between
+        /// sampled points that agree (README "Sweeps")
+        #[arg(long, allow_hyphen_values = true, value_parser = args::parse_tolerance, conflicts_with = "model")]
+        tolerance: Option<f64>,
+        /// With a tolerance: sample every K-th point along each numeric --vary key (and its
+        /// last; default 4; 1 = choose every point itself)
+        #[arg(long, allow_hyphen_values = true, value_parser = args::parse_sample_every, conflicts_with = "model")]
+        sample_every: Option<usize>,
         /// Closed-form form: comma-separated models, e.g. timoshenko,slab
         #[arg(long, value_parser = args::parse_models, conflicts_with_all = ["scene", "default_scene", "vary"])]
         model: Option<ModelList>,
@@ -281,6 +290,8 @@ fn dispatch(cli: Cli) -> Result<(), (u8, String)> {
             resume,
             shard,
             plot,
+            tolerance,
+            sample_every,
             model,
             bc,
             slenderness,
@@ -318,6 +329,8 @@ fn dispatch(cli: Cli) -> Result<(), (u8, String)> {
                     resume,
                     shard: shard.unwrap_or((1, 1)),
                     plot: plot.as_deref(),
+                    tolerance,
+                    sample_every,
                 })
             }
         },

@@ -676,7 +676,7 @@ impl ToleranceSummary {
     /// One line for stderr.
     pub fn line(&self) -> String {
         format!(
-            "tolerance {:e}: {} sampled (every {} along each numeric key, corners included{}), {} reused, {} chosen themselves; {} NOT met; choosing {:.2} s of {:.2} s computing ({:.1}%), wall {:.2} s",
+            "tolerance {:e}: {} sampled (every {} along each numeric key, corners included{}), {} reused, {} chosen themselves; {} NOT met; choosing {:.3} s of {:.3} s computing ({:.1}%), wall {:.3} s",
             self.tolerance,
             self.sampled,
             self.sample_every,
