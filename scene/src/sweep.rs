@@ -1,6 +1,14 @@
 //! Sweeps of a scene over any of its keys: the cartesian product of `--vary KEY=VALUES`, one
 //! row per point (the varied keys, then the results, then `error`), computed in parallel and
 //! written in order as chunks complete.
+//!
+//! A sweep with a tolerance ([`sweep_tolerance`], [`run_points_tolerance`]; [`sweep`] when the
+//! scene has `analysis.tolerance`) chooses the law and resolution ([`crate::choose`]) on a
+//! stated sample of its points ([`Sampling`]: along each numeric varied key the indices
+//! `0, k, 2k, ...` and the last, `k` = [`SAMPLE_EVERY`] by default; every value of a
+//! non-numeric key) and reuses a choice at a point between sampled points only where all the
+//! sampled corners of its cell met `T` with the same law and resolution (the point then
+//! carries the worst of their estimates); every other point is chosen itself.
 
 use crate::range::Vary;
 use crate::run::{RunError, RunResult};
