@@ -200,3 +200,37 @@ fn grading_concentrates_elements_at_the_bonded_face() {
         "graded {graded}, uniform {uniform}"
     );
 }
+
+#[test]
+fn a_strip_critical_load_past_20_percent_compression_is_not_verified() {
+    // Between platens at L/H = 5 on 20 x 4 elements the search finds mode 3 at p = 1.30
+    // (stretch 0.78), the Q2/P1 element's spurious compressed-element instability, where the
+    // slab has 1.96 (stretch 0.72): the outcome must not say "ok". Mode 1 (stretch 0.93) is
+    // within 2e-4 of the slab and says "ok".
+    let run = |mode: &str| -> String {
+        let o = bin(&[
+            "critical",
+            "--model",
+            "plane-strain",
+            "--bc",
+            "pinned",
+            "--slenderness",
+            "5",
+            "--mode",
+            mode,
+            "--method",
+            "discrete",
+            "--elements",
+            "20",
+            "--format",
+            "csv",
+        ]);
+        String::from_utf8_lossy(&o.stdout).to_string()
+    };
+    let m1 = run("1");
+    assert!(m1.lines().last().unwrap().contains(",ok,"), "{m1}");
+    let m3 = run("3");
+    let last = m3.lines().last().unwrap();
+    assert!(last.contains("NOT verified: mode 3 at stretch 0.7"), "{m3}");
+    assert!(!last.contains(",ok,"), "{m3}");
+}

@@ -260,6 +260,20 @@ pub fn evaluate_discrete(
     discrete_record(model, &d, bc, slenderness, mode, resolution)
 }
 
+/// The outcome of a strip critical point at mid-span stretch `a` (below
+/// [`softbeam_incremental::strip::SPURIOUS_ONSET_STRETCH`]: not verified, the element's own
+/// compressed-element instabilities can be what was found).
+pub fn strip_critical_note(mode: usize, a: f64) -> Option<String> {
+    let onset = softbeam_incremental::strip::SPURIOUS_ONSET_STRETCH;
+    (a < onset).then(|| {
+        format!(
+            "NOT verified: mode {mode} at stretch {a:.4} < {onset}: past 20% compression the \
+             Q2/P1 element's spurious compressed-element instabilities can be what was found \
+             (README, known limits)"
+        )
+    })
+}
+
 /// The plane-strain strip column of `--bc` (issue 10): `pinned` = between two frictionless
 /// platens (the slab's own boundary conditions), `clamped` = bonded to two plates, the one at
 /// `X = L` moving axially, `cantilever` = bonded at `X = 0`, free at `X = L` under a uniform
@@ -308,6 +322,13 @@ fn discrete_record(
             Ok(r) => match r.points.get(mode as usize - 1) {
                 Some(c) => match unrepresentable(c.p, slenderness, mode) {
                     Some(why) => (None, None, None, why),
+                    None if model == Model::PlaneStrain => (
+                        finite(c.stretch_mid),
+                        finite(c.strain_mid),
+                        finite(c.p),
+                        strip_critical_note(mode as usize, c.stretch_mid)
+                            .unwrap_or_else(|| "ok".to_string()),
+                    ),
                     // strain_mid is 1 - a without cancellation (1 - stretch would lose it
                     // at large L/H).
                     None => (

@@ -485,6 +485,16 @@ impl Plan {
             );
             found.truncate(i);
         }
+        if outcome == "ok" && self.model == Model::PlaneStrain {
+            if let Some(note) = found
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i + 1 >= mode as usize)
+                .find_map(|(i, c)| crate::critical::strip_critical_note(i + 1, c.stretch_mid))
+            {
+                outcome = note;
+            }
+        }
         let points = found
             .iter()
             .enumerate()

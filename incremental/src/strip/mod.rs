@@ -54,13 +54,14 @@ pub const MAX_ACROSS: usize = 512;
 pub const MAX_ELEMENTS: usize = 1_000_000;
 /// Admissible slenderness `L / H`.
 pub const SLENDERNESS_RANGE: (f64, f64) = (1e-2, 1e4);
-/// The principal stretch below which the Q2 / P1-disc element's spurious compressed-element
+/// The stretch below which the Q2 / P1-disc element's spurious compressed-element
 /// instabilities (mesh-scale modes that do not converge with refinement, a known weakness of
-/// mixed elements that satisfy `det F = 1` only weakly) were observed: the slab between
-/// platens at `L/H = 5`, mode 3, 4 elements across, finds a spurious critical load at a
-/// principal stretch of about 0.78 on square elements (20 along) and 0.78 on 48 along, none
-/// on 96 along (elements 5:1 across); issue 10's notes. A strip result at a state whose
-/// smallest principal stretch is below this is reported as not verified.
+/// mixed elements that satisfy `det F = 1` only weakly) appear in homogeneous compression:
+/// the stability index rises at a compressive strain of about 0.236 on square elements and
+/// 0.2 on elements twice as long as thick, on every mesh size (README, known limits). E.g.
+/// between platens at `L/H = 5`, 20 x 4 elements, the search finds a critical load
+/// `p = 1.30` for mode 3 (stretch 0.78) where the slab has `1.96` (stretch 0.72). A strip
+/// critical point whose mid-span stretch is below this is reported as not verified.
 pub const SPURIOUS_ONSET_STRETCH: f64 = 0.8;
 
 /// Largest grading ratio.
