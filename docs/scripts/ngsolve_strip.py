@@ -72,6 +72,7 @@ def parse_args():
     ap.add_argument("--threads", type=int, default=1,
                     help="NGSolve threads (1: no TaskManager)")
     ap.add_argument("--json", action="store_true", help="also print one JSON line per run")
+    ap.add_argument("--verbose", action="store_true", help="print every load step")
     return ap.parse_args()
 
 
@@ -180,6 +181,9 @@ def main():
                 status, nit = -1, args.maxit
             ok = status == 0 and all(math.isfinite(x) for x in measures())
             it_seg += nit
+            if args.verbose:
+                print(f"#   step to {trial:.4f}: {'ok' if ok else 'failed'} ({nit} its)",
+                      flush=True)
             if ok:
                 reached, steps_seg = trial, steps_seg + 1
                 step = min(args.step, step * 1.5)
@@ -197,7 +201,7 @@ def main():
         uL, vL, rot = measures()
         rows.append(dict(load_ei=target, u=uL, v=vL, rotation=rot, newton=it_seg,
                          steps=steps_seg))
-        print(f"{target:9.4g} {uL:12.8f} {vL:12.8f} {rot:12.8f} {it_seg:7d} {steps_seg:6d}")
+        print(f"{target:9.4g} {uL:12.8f} {vL:12.8f} {rot:12.8f} {it_seg:7d} {steps_seg:6d}", flush=True)
     t_solve = time.perf_counter() - t_solve
     t_total = time.perf_counter() - t_total
     if task_manager:
