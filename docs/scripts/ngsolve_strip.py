@@ -27,9 +27,10 @@ the deformed end-face chord (bottom corner -> top corner) from vertical, atan2(-
 softbeam's `tip_x`, `tip_y`, `tip_rotation`.
 
 Run by hand (not in CI):  pip install ngsolve;  python3 docs/scripts/ngsolve_strip.py --help
-Example (the docs/theory.md check, L/H = 20, F L^2/EI = 10):
-    python3 docs/scripts/ngsolve_strip.py --slenderness 20 --load-ei 10 --h 0.25 \
-        --h-face 0.0625 --h-corner 0.0078125
+Example (the docs/theory.md check, L/H = 20, F L^2/EI = 10; ~6 s, v/L within 4e-5 of
+-0.814137; add --refine 1 or 2 for the nested meshes of docs/scripts/ngsolve_results.md):
+    python3 docs/scripts/ngsolve_strip.py --slenderness 20 --load-ei 2 10 --h 0.5 \
+        --h-face 0.125 --h-corner 0.03125
 """
 
 import argparse
