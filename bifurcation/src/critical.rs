@@ -35,7 +35,9 @@ use softbeam_incremental::{
 use std::cell::RefCell;
 use thiserror::Error;
 
-use crate::linear_buckling::{linear_buckling_to, LinearBucklingError};
+use crate::linear_buckling::{linear_buckling_to, LinearBucklingError, LinearBucklingMode};
+
+mod fast;
 
 /// Options of the critical-load search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -50,6 +52,15 @@ pub struct CriticalOptions {
     pub rtol: f64,
     /// Newton options for the fundamental path.
     pub newton: NewtonOptions,
+    /// Try Newton's method on the critical-point conditions from the linearised estimates
+    /// first (`critical::fast`), confirmed by inertia; the scan runs when this is off or the
+    /// fast path cannot confirm its points ([`CriticalReport::method`] says which ran).
+    #[serde(default = "fast_path_default")]
+    pub fast_path: bool,
+}
+
+fn fast_path_default() -> bool {
+    true
 }
 
 impl Default for CriticalOptions {
@@ -63,6 +74,7 @@ impl Default for CriticalOptions {
                 rtol: 1e-12,
                 ..NewtonOptions::default()
             },
+            fast_path: true,
         }
     }
 }
@@ -111,8 +123,25 @@ pub struct CriticalReport {
     pub points: Vec<CriticalPoint>,
     /// The linearised (`K0 + p KG`) estimate of the first critical load, if it exists.
     pub linear_estimate: Option<f64>,
-    /// Work counters.
+    /// Work counters (of the fast path's attempt too when the scan ran after it).
     pub stats: Stats,
+    /// Which search found the points.
+    pub method: SearchMethod,
+}
+
+/// How a critical-load search found its points.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchMethod {
+    /// Newton's method on the critical-point conditions from the linearised estimates, each
+    /// point confirmed by the inertia of the shifted tangent (`critical::fast`).
+    Newton,
+    /// The scan of the fundamental path: inertia brackets, Brent's method on `tau`.
+    Scan {
+        /// Why the fast path's result was not used (`None`: it was not tried,
+        /// [`CriticalOptions::fast_path`] is off).
+        fallback: Option<String>,
+    },
 }
 
 /// Why a critical-load search stopped short. Every variant keeps the points found so far.
@@ -232,20 +261,192 @@ impl Ctx<'_> {
     }
 }
 
-/// The first `count` critical points of a scene's fundamental path.
+/// The first `count` critical points of a scene's fundamental path: by the Newton fast path
+/// when [`CriticalOptions::fast_path`] is on and it confirms all of them (`critical::fast`),
+/// by the scan otherwise.
 pub fn critical_points(
     d: &Discretisation,
     count: usize,
     opts: &CriticalOptions,
 ) -> Result<CriticalReport, CriticalError> {
+    let mut stats = Stats::default();
+    // The scan's linearised estimate (1 mode to 1e-4: it only sets the load steps), computed
+    // once: the fast path may need the same one.
+    let mut linear_result = None;
+    let fallback = if opts.fast_path {
+        match fast_search(d, count, opts, &mut linear_result, &mut stats) {
+            Ok((points, linear_estimate)) => {
+                return Ok(CriticalReport {
+                    points,
+                    linear_estimate,
+                    stats,
+                    method: SearchMethod::Newton,
+                })
+            }
+            Err(why) => Some(why),
+        }
+    } else {
+        None
+    };
+    let linear_result = linear_result.unwrap_or_else(|| linear_buckling_to(d, 1, 1e-4));
+    scan(d, count, opts, linear_result, stats, fallback)
+}
+
+type LinearResult = Result<Vec<LinearBucklingMode>, LinearBucklingError>;
+
+/// The fast path over the first `count` points (`critical::fast`). One point: Newton from the
+/// unloaded state first; when that does not confirm the first critical point, and for more
+/// points, one Newton search per linearised estimate (`linear_buckling_to`, `count` modes to
+/// `1e-4`; for one point it is the scan's estimate, kept in `linear_cache`), each state
+/// predicted from the previous point along its path tangent. The confirmed orders must be
+/// exactly `1..=count` in increasing load. The points and the linearised estimate of the
+/// first, or the reasons why not.
+fn fast_search(
+    d: &Discretisation,
+    count: usize,
+    opts: &CriticalOptions,
+    linear_cache: &mut Option<LinearResult>,
+    stats: &mut Stats,
+) -> Result<(Vec<CriticalPoint>, Option<f64>), String> {
+    if opts.rtol < fast::MIN_RTOL {
+        return Err(format!(
+            "rtol = {:e} is below the fast path's floor {:e}",
+            opts.rtol,
+            fast::MIN_RTOL
+        ));
+    }
+    if count == 0 {
+        return Err("no critical point asked for".into());
+    }
+    let unloaded_failure = if count == 1 {
+        let max_load = opts.max_load.unwrap_or(f64::INFINITY);
+        match fast::newton_point(d, fast::Start::Unloaded, max_load, opts, stats) {
+            Ok((pt, _, linear)) => {
+                // The scan's default bound: 100 x the linearised estimate.
+                let bound = opts
+                    .max_load
+                    .or(linear.map(|l| 100.0 * l))
+                    .unwrap_or(f64::INFINITY);
+                if pt.order == 1 && pt.p <= bound {
+                    return Ok((fast_records(d, &[pt], opts), linear));
+                }
+                format!(
+                    "from the unloaded state: a critical point of order {} at p = {:e}",
+                    pt.order, pt.p
+                )
+            }
+            Err(e) => format!("from the unloaded state: {e}"),
+        }
+    } else {
+        String::new()
+    };
+    let more: LinearResult;
+    let estimates: &[LinearBucklingMode] = if count == 1 {
+        match linear_cache.get_or_insert_with(|| linear_buckling_to(d, 1, 1e-4)) {
+            Ok(m) => m,
+            Err(e) => return Err(format!("{unloaded_failure}; no linearised estimate: {e}")),
+        }
+    } else {
+        more = linear_buckling_to(d, count, 1e-4);
+        match &more {
+            Ok(m) => m,
+            Err(e) => return Err(format!("no linearised estimates: {e}")),
+        }
+    };
+    let prefix = if unloaded_failure.is_empty() {
+        String::new()
+    } else {
+        format!("{unloaded_failure}; ")
+    };
+    if estimates.len() < count {
+        return Err(format!(
+            "{prefix}{} linearised estimates for {count} critical points",
+            estimates.len()
+        ));
+    }
+    let max_load = opts.max_load.unwrap_or(100.0 * estimates[0].p);
+    let mut points: Vec<fast::FastPoint> = Vec::with_capacity(count);
+    let mut tangent: Option<Vec<f64>> = None;
+    for est in estimates.iter().take(count) {
+        let u = match (points.last(), &tangent) {
+            (Some(last), Some(t)) if t.len() == last.u.len() => last
+                .u
+                .iter()
+                .zip(t)
+                .map(|(u, t)| u + (est.p - last.p) * t)
+                .collect(),
+            _ => vec![0.0; d.ndof()],
+        };
+        let start = fast::Start::Estimate {
+            p: est.p,
+            mode: &est.mode,
+            u,
+        };
+        let (point, t, _) = fast::newton_point(d, start, max_load, opts, stats)
+            .map_err(|e| format!("{prefix}from the linearised estimate p = {:e}: {e}", est.p))?;
+        points.push(point);
+        tangent = Some(t);
+    }
+    points.sort_by_key(|a| a.order);
+    for (i, pt) in points.iter().enumerate() {
+        if pt.order != i + 1 {
+            return Err(format!(
+                "{prefix}the points' confirmed orders are {:?}, not 1..={count}",
+                points.iter().map(|q| q.order).collect::<Vec<_>>()
+            ));
+        }
+        if i > 0 && pt.p <= points[i - 1].p {
+            return Err(format!(
+                "{prefix}critical point {} (p = {:e}) is not above point {i} (p = {:e})",
+                i + 1,
+                pt.p,
+                points[i - 1].p
+            ));
+        }
+    }
+    Ok((fast_records(d, &points, opts), Some(estimates[0].p)))
+}
+
+/// The records of the fast path's points: bracket `p (1 -+ CONFIRM_WIDTH)` (the loads at which
+/// the confirming shifts are reached to first order), localised when the last Newton step in
+/// the load is within `rtol p`.
+fn fast_records(
+    d: &Discretisation,
+    points: &[fast::FastPoint],
+    opts: &CriticalOptions,
+) -> Vec<CriticalPoint> {
+    points
+        .iter()
+        .flat_map(|pt| {
+            let half = fast::CONFIRM_WIDTH * pt.p.abs();
+            point_records(
+                d,
+                &pt.u,
+                pt.p,
+                std::slice::from_ref(&pt.mode),
+                pt.order - 1,
+                (pt.p - half, pt.p + half),
+                pt.last_step.abs() <= opts.rtol * pt.p.abs(),
+            )
+        })
+        .collect()
+}
+
+/// The scan (module docs), continuing the counters of a fast-path attempt.
+fn scan(
+    d: &Discretisation,
+    count: usize,
+    opts: &CriticalOptions,
+    linear_result: Result<Vec<LinearBucklingMode>, LinearBucklingError>,
+    stats: Stats,
+    fallback: Option<String>,
+) -> Result<CriticalReport, CriticalError> {
     let ctx = Ctx {
         d,
         opts: *opts,
-        stats: RefCell::new(Stats::default()),
+        stats: RefCell::new(stats),
         last_mode: RefCell::new(None),
     };
-    // The linearised estimate only sets the load steps: 1e-4 is plenty.
-    let linear_result = linear_buckling_to(d, 1, 1e-4);
     let linear = linear_result.as_ref().ok().map(|m| m[0].p);
     let step0 = match (opts.initial_step, linear) {
         (Some(s), _) => s,
@@ -361,6 +562,7 @@ pub fn critical_points(
         points: found,
         linear_estimate: linear,
         stats: ctx.stats.into_inner(),
+        method: SearchMethod::Scan { fallback },
     })
 }
 
@@ -559,15 +761,40 @@ fn points_at(
     let lin = ctx
         .linearise(&s)
         .map_err(|source| CriticalError::Linearisation { p: p_c, source })?;
-    let modes = lin
+    let modes: Vec<Vec<f64>> = lin
         .eigenpairs_near_zero(multiplicity, 1e-12, None)
         .map_err(|e| CriticalError::Linearisation {
             p: p_c,
             source: LinearisationError::Singular(e),
-        })?;
-    let f = ctx.d.load_derivative(&s.u);
+        })?
+        .into_iter()
+        .map(|e| e.vector)
+        .collect();
+    Ok(point_records(
+        ctx.d,
+        &s.u,
+        p_c,
+        &modes,
+        lo.index,
+        (lo.p, hi.p),
+        localised,
+    ))
+}
+
+/// The records of the critical point(s) at `(u, p_c)` with null vectors `modes`, of orders
+/// `below + 1, ...` (classification, stretches).
+fn point_records(
+    d: &Discretisation,
+    u: &[f64],
+    p_c: f64,
+    modes: &[Vec<f64>],
+    below: usize,
+    bracket: (f64, f64),
+    localised: bool,
+) -> Vec<CriticalPoint> {
+    let f = d.load_derivative(u);
     let fnorm = norm2(&f).max(1e-300);
-    let strains = ctx.d.strains(&s.u);
+    let strains = d.strains(u);
     let stretch_min = strains
         .iter()
         .map(|(_, e)| e.a())
@@ -581,37 +808,31 @@ fn points_at(
     let (stretch_mid, strain_mid) = mid
         .map(|(_, e)| (e.a(), -e.ext))
         .unwrap_or((f64::NAN, f64::NAN));
-    Ok(modes
+    modes
         .iter()
         .enumerate()
         .map(|(k, m)| {
-            let align = m
-                .vector
-                .iter()
-                .zip(&f)
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                .abs()
-                / (norm2(&m.vector).max(1e-300) * fnorm);
+            let align = m.iter().zip(&f).map(|(a, b)| a * b).sum::<f64>().abs()
+                / (norm2(m).max(1e-300) * fnorm);
             CriticalPoint {
-                order: lo.index + k + 1,
+                order: below + k + 1,
                 p: p_c,
                 kind: if align < 1e-6 {
                     CriticalKind::Bifurcation
                 } else {
                     CriticalKind::LimitPoint
                 },
-                bracket: (lo.p, hi.p),
+                bracket,
                 localised,
                 load_alignment: align,
                 stretch_mid,
                 strain_mid,
                 stretch_min,
-                state: s.u.clone(),
-                mode: m.vector.clone(),
+                state: u.to_vec(),
+                mode: m.clone(),
             }
         })
-        .collect())
+        .collect()
 }
 
 /// Bisection on the stability index: halves `[lo, hi]` (one Newton solve from the bracketing

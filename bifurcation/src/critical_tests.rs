@@ -368,3 +368,105 @@ fn localised_is_set_from_the_bracket_not_assumed() {
     // Both are the same crossing to the looser tolerance.
     assert!((tight.points[0].p / loose.points[0].p - 1.0).abs() < 1e-9);
 }
+
+/// The fast path and the scan on one column: both results (or both failures' kinds), and the
+/// fast path's method.
+fn fast_and_scan(
+    law: LawKind,
+    bc: ColumnSupports,
+    s: f64,
+    res: Resolution,
+    count: usize,
+) -> (
+    Result<crate::critical::CriticalReport, CriticalError>,
+    Result<crate::critical::CriticalReport, CriticalError>,
+) {
+    let d = Discretisation::new(&Scene::column(law, s, bc, res)).unwrap();
+    let fast = critical_points(&d, count, &CriticalOptions::default());
+    let scan = critical_points(
+        &d,
+        count,
+        &CriticalOptions {
+            fast_path: false,
+            ..CriticalOptions::default()
+        },
+    );
+    (fast, scan)
+}
+
+#[test]
+fn the_fast_path_agrees_with_the_scan_to_1e_10() {
+    // Timoshenko (Lagrange), Euler-Bernoulli (Hermite) and the linear law, every support pair,
+    // L/H = 3, 5, 20, 100, modes 1-3 (fewer where the law has fewer: then the scan's outcome
+    // is the fast path's too, through its fallback).
+    use crate::critical::SearchMethod;
+    let mut newton = 0;
+    let mut total = 0;
+    for law in [
+        LawKind::Timoshenko,
+        LawKind::EulerBernoulli,
+        LawKind::Linear,
+    ] {
+        for bc in [
+            ColumnSupports::Pinned,
+            ColumnSupports::Clamped,
+            ColumnSupports::Cantilever,
+        ] {
+            for s in [3.0, 5.0, 20.0, 100.0] {
+                let res = Resolution {
+                    elements: 16,
+                    order: 2,
+                };
+                // The modes the law has at this L/H (closed form), at most 3.
+                let count = (1..=3)
+                    .take_while(|&m| closed_form(law, bc, s, m).is_ok())
+                    .count();
+                if count == 0 {
+                    continue;
+                }
+                let (fast, scan) = fast_and_scan(law, bc, s, res, count);
+                total += 1;
+                match (&fast, &scan) {
+                    (Ok(f), Ok(r)) => {
+                        assert_eq!(f.points.len(), r.points.len());
+                        for (a, b) in f.points.iter().zip(&r.points) {
+                            assert_eq!(a.order, b.order);
+                            assert_eq!(a.kind, b.kind);
+                            assert!(a.localised, "{law} {bc} s={s}: {a:?}");
+                            assert!(
+                                (a.p / b.p - 1.0).abs() <= 1e-10,
+                                "{law} {bc} s={s} mode {}: fast {} vs scan {} ({:e})",
+                                a.order,
+                                a.p,
+                                b.p,
+                                a.p / b.p - 1.0
+                            );
+                            // The same mode, up to sign.
+                            let c: f64 = a.mode.iter().zip(&b.mode).map(|(x, y)| x * y).sum();
+                            assert!((c.abs() - 1.0).abs() < 1e-6, "{law} {bc} s={s}: {c}");
+                        }
+                        if f.method == SearchMethod::Newton {
+                            newton += 1;
+                        } else {
+                            println!(
+                                "{law} {bc} s={s}: {:?} {:?}",
+                                f.method,
+                                f.points.iter().map(|c| c.p).collect::<Vec<_>>()
+                            );
+                        }
+                    }
+                    (Err(e), Err(g)) => {
+                        println!("{law} {bc} s={s}: both fail: {e}");
+                        assert_eq!(
+                            std::mem::discriminant(e),
+                            std::mem::discriminant(g),
+                            "{law} {bc} s={s}: {e} vs {g}"
+                        );
+                    }
+                    _ => panic!("{law} {bc} s={s}: fast {fast:?} vs scan {scan:?}"),
+                }
+            }
+        }
+    }
+    println!("fast path used in {newton} of {total} cases");
+}
