@@ -7,12 +7,12 @@
 //!
 //! - one inverse-iteration step `phi <- K^-1 phi` (normalised): near the critical load `K` is
 //!   nearly singular, so each step reduces the error of `phi` by `|lambda_c / lambda_next|`;
-//! - the Newton correction `du = -P K^-1 R` and the path tangent `t = du/dp = -P K^-1 dR/dp`,
-//!   where `P = I - phi phi^T` removes the component along `phi`. The fundamental path of a
-//!   symmetry-breaking bifurcation is orthogonal to the mode, so `P` changes nothing in exact
-//!   arithmetic; in floating point it removes the round-off that `K^-1` amplifies by
-//!   `1 / lambda` as `K` becomes singular (the minimally augmented, bordered form of the
-//!   correction);
+//! - the Newton correction `du = -K^-1 R` and the path tangent `t = du/dp = -K^-1 dR/dp`.
+//!   (Neither is projected against `phi`: near the critical load the component of `du` along
+//!   the mode is the round-off of `R` over `lambda`, negligible because `R` is small there, and
+//!   a projection with a not yet converged `phi` would add a mode component to the state that
+//!   Newton's criterion cannot see: at the critical load `u + c phi` is an equilibrium to
+//!   `O(c^2)`);
 //! - then the test function of the scan, `tau = phi^T K(u + du, p) phi` in strain form
 //!   ([`softbeam_incremental::DiscreteProblem::second_variation`]), and its derivative along
 //!   the path by a forward difference of step `h = 1e-7 |p|` along `(t, 1)`, give the Newton
@@ -70,12 +70,6 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// `x <- x - (x . phi) phi` for a unit `phi`.
-fn project_out(x: &mut [f64], phi: &[f64]) {
-    let c = dot(x, phi);
-    x.iter_mut().zip(phi).for_each(|(xi, pi)| *xi -= c * pi);
-}
-
 /// `x / |x|` with the sign that makes `x . reference >= 0`.
 fn unit_like(mut x: Vec<f64>, reference: &[f64]) -> Result<Vec<f64>, String> {
     let nrm = norm2(&x);
@@ -130,6 +124,11 @@ pub(super) enum Start<'a> {
 
 /// Inverse-iteration steps on `K0` from the fixed start vector ([`Start::Unloaded`]).
 const UNLOADED_STEPS: usize = 2;
+
+/// `|dp| / p` of the previous step below which the Newton correction of the state is projected
+/// against the mode (module docs): there the mode has converged (its error is reduced by
+/// about this factor per inverse-iteration step) and the correction is small.
+const PROJECT_BELOW: f64 = 1e-4;
 
 /// `|dp| / p` of the previous step below which the next evaluation tries to be the last: it
 /// checks the criterion and `tau` before factoring, and factors only the two shifted tangents
@@ -217,10 +216,14 @@ pub(super) fn newton_point(
         }
         let neg_r: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
         let mut du = solve(&neg_r)?;
-        project_out(&mut du, &phi);
+        if dp_prev <= PROJECT_BELOW * p {
+            // Near the critical load: the Newton correction's component along the (converged)
+            // mode is the residual's over lambda, noise that the criterion cannot see.
+            let c = dot(&du, &phi);
+            du.iter_mut().zip(&phi).for_each(|(x, m)| *x -= c * m);
+        }
         let neg_rp: Vec<f64> = d.load_derivative(&u).iter().map(|v| -v).collect();
-        let mut t = solve(&neg_rp)?;
-        project_out(&mut t, &phi);
+        let t = solve(&neg_rp)?;
         let ut: Vec<f64> = u.iter().zip(&du).map(|(a, b)| a + b).collect();
         let tau = sv(d, &ut, p, &phi)?;
         // Forward difference along the path (t, 1): step h = 1e-7 p, or at p = 0 the step that
@@ -297,8 +300,8 @@ fn sv(d: &Discretisation, u: &[f64], p: f64, phi: &[f64]) -> Result<f64, String>
 }
 
 /// The inertia confirmation of a converged point (module docs): its order `k`. The mode is
-/// refined to the scan's accuracy, `||K phi - lambda phi|| <= 1e-12 ||K||_max`, by inverse
-/// iteration on `K - sigma I` (the only eigenvalue in `(-sigma, sigma)` is the critical one,
+/// refined by inverse iteration on `K - sigma I` (at least one step, until
+/// `||K phi - lambda phi|| <= 1e-12 ||K||_max`, the scan's tolerance) (the only eigenvalue in `(-sigma, sigma)` is the critical one,
 /// so each step reduces the error by about `sigma / |lambda_next|`).
 #[allow(clippy::too_many_arguments)]
 fn confirm(
@@ -326,24 +329,28 @@ fn confirm(
             "the inertia at p = {p:e} does not confirm one simple critical eigenvalue ({below} below -sigma, {upto} below +sigma)"
         ));
     }
+    // One step always (the mode of the last iteration's tangent becomes the mode of K_c to
+    // round-off), more while the residual exceeds the scan's tolerance.
     let knorm = k.max_abs().max(1e-300);
     for step in 0..=3 {
-        let kphi = k.mul_vec(&phi);
-        let lam = dot(&kphi, &phi);
-        let res = norm2(
-            &kphi
-                .iter()
-                .zip(&phi)
-                .map(|(a, b)| a - lam * b)
-                .collect::<Vec<_>>(),
-        );
-        if res <= 1e-12 * knorm {
-            break;
-        }
-        if step == 3 {
-            return Err(format!(
-                "the mode at p = {p:e} did not converge (residual {res:e})"
-            ));
+        if step > 0 {
+            let kphi = k.mul_vec(&phi);
+            let lam = dot(&kphi, &phi);
+            let res = norm2(
+                &kphi
+                    .iter()
+                    .zip(&phi)
+                    .map(|(a, b)| a - lam * b)
+                    .collect::<Vec<_>>(),
+            );
+            if res <= 1e-12 * knorm {
+                break;
+            }
+            if step == 3 {
+                return Err(format!(
+                    "the mode at p = {p:e} did not converge (residual {res:e})"
+                ));
+            }
         }
         let y = factor
             .solve(&phi)
