@@ -1,6 +1,7 @@
 //! Scaling and throughput (issue 6): time per discrete critical-load solve for N = 50..5000
 //! elements (O(N) expected: every factorisation is banded), discrete critical loads per second
-//! at the default resolution, and closed-form sweep points per second.
+//! at the default resolution, the Newton fast path against the scan at 200 elements (issue 13,
+//! `critical_200`), and closed-form sweep points per second.
 //!
 //! `cargo bench -p softbeam-bifurcation --bench throughput -- --warm-up-time 1 --measurement-time 3`
 
@@ -36,6 +37,33 @@ fn critical_scaling(c: &mut Criterion) {
     g.finish();
 }
 
+/// One search at 200 elements (issue 13): the Newton fast path (the default) against the scan
+/// it falls back to (`CriticalOptions::fast_path = false`, the search before the fast path).
+fn critical_fast_vs_scan(c: &mut Criterion) {
+    let mut g = c.benchmark_group("critical_200");
+    g.sample_size(20);
+    let d = Discretisation::new(&Scene::column(
+        LawKind::Timoshenko,
+        20.0,
+        ColumnSupports::Pinned,
+        Resolution {
+            elements: 200,
+            order: 2,
+        },
+    ))
+    .expect("valid scene");
+    for (name, fast_path) in [("newton", true), ("scan", false)] {
+        let opts = CriticalOptions {
+            fast_path,
+            ..CriticalOptions::default()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(critical_points(&d, 1, &opts).expect("found")))
+        });
+    }
+    g.finish();
+}
+
 fn closed_form_sweep(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed_form_points");
     let grid: Vec<f64> = (0..1000)
@@ -65,5 +93,10 @@ fn closed_form_sweep(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, critical_scaling, closed_form_sweep);
+criterion_group!(
+    benches,
+    critical_scaling,
+    critical_fast_vs_scan,
+    closed_form_sweep
+);
 criterion_main!(benches);

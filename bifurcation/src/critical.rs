@@ -25,6 +25,14 @@
 //!
 //! Cost per test-function evaluation: one Newton solve (a few banded factorisations, `O(N)`)
 //! and one subspace iteration (`O(N)` per sweep).
+//!
+//! **Fast path** (default, [`CriticalOptions::fast_path`]): before the scan, Newton's method on
+//! `R = 0, tau = 0` from the linearised estimate, each point confirmed by the inertia of the
+//! shifted tangent (module `critical::fast`): 4 assemblies and 5 factorisations for one point
+//! of the 200-element pinned column, against 30 of the scan. Its points agree with the scan's to
+//! `1e-10` (tests); where it cannot confirm every point (a limit point, an estimate far from the
+//! finite-strain load, a multiple eigenvalue ...) the scan runs and [`CriticalReport::method`]
+//! carries the reason.
 
 use serde::{Deserialize, Serialize};
 use softbeam_incremental::band::BandMatrix;

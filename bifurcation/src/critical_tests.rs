@@ -470,3 +470,97 @@ fn the_fast_path_agrees_with_the_scan_to_1e_10() {
     }
     println!("fast path used in {newton} of {total} cases");
 }
+
+#[test]
+fn the_fast_path_confirms_the_mode_number_by_inertia() {
+    // Each point's order is the stability index just past it: equilibria solved 0.2% below and
+    // above give index k - 1 and k.
+    use crate::critical::SearchMethod;
+    use softbeam_incremental::{solve, Linearisation, NewtonOptions, Stats};
+    for (law, bc) in [
+        (LawKind::Timoshenko, ColumnSupports::Pinned),
+        (LawKind::EulerBernoulli, ColumnSupports::Clamped),
+        (LawKind::Linear, ColumnSupports::Cantilever),
+    ] {
+        let d = Discretisation::new(&Scene::column(
+            law,
+            20.0,
+            bc,
+            Resolution {
+                elements: 16,
+                order: 2,
+            },
+        ))
+        .unwrap();
+        let r = critical_points(&d, 3, &CriticalOptions::default()).unwrap();
+        assert_eq!(r.method, SearchMethod::Newton, "{law} {bc}");
+        for (i, c) in r.points.iter().enumerate() {
+            assert_eq!(c.order, i + 1);
+            assert!(c.bracket.0 < c.p && c.p < c.bracket.1);
+            for (f, want) in [(1.0 - 2e-3, i), (1.0 + 2e-3, i + 1)] {
+                // (Not from the critical state itself, where K is singular.)
+                let guess: Vec<f64> = c.state.iter().map(|v| f * v).collect();
+                let e = solve(
+                    &d,
+                    &guess,
+                    f * c.p,
+                    &NewtonOptions::default(),
+                    &mut Stats::default(),
+                )
+                .unwrap();
+                let lin = Linearisation::at(&d, &e.u, e.p).unwrap();
+                assert_eq!(
+                    d.stability_index(&lin.factor),
+                    Some(want),
+                    "{law} {bc} mode {} at {f} p_c",
+                    i + 1
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_fast_path_falls_back_to_the_scan_and_says_why() {
+    // Timoshenko cantilever at L/H = 5: the linearised estimate of mode 3 (1.43) is far from the
+    // finite-strain load (3.01), where the tangent's eigenvalue nearest zero does not decrease:
+    // no confirmed point, the scan runs, and the report names the reason.
+    use crate::critical::SearchMethod;
+    let res = Resolution {
+        elements: 16,
+        order: 2,
+    };
+    let (fast, scan) = fast_and_scan(LawKind::Timoshenko, ColumnSupports::Cantilever, 5.0, res, 3);
+    let (fast, scan) = (fast.unwrap(), scan.unwrap());
+    match &fast.method {
+        SearchMethod::Scan {
+            fallback: Some(why),
+        } => assert!(why.contains("linearised estimate"), "{why}"),
+        other => panic!("expected a fallback, got {other:?}"),
+    }
+    assert_eq!(scan.method, SearchMethod::Scan { fallback: None });
+    // The fallback is the scan: the same points; its counters include the attempt.
+    assert_eq!(fast.points, scan.points);
+    assert!(fast.stats.factorisations > scan.stats.factorisations);
+    // An unattainable rtol is not tried (the scan reports the point as not localised).
+    let d = Discretisation::new(&Scene::column(
+        LawKind::Linear,
+        20.0,
+        ColumnSupports::Pinned,
+        res,
+    ))
+    .unwrap();
+    let tight = critical_points(
+        &d,
+        1,
+        &CriticalOptions {
+            rtol: 1e-20,
+            ..CriticalOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(matches!(
+        &tight.method,
+        SearchMethod::Scan { fallback: Some(why) } if why.contains("floor")
+    ));
+}

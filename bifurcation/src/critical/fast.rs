@@ -1,39 +1,59 @@
 //! The fast path of [`super::critical_points`]: Newton's method on the critical-point
-//! conditions, started from the linearised (`K0 + p KG`) estimates, with the inertia of the
-//! tangent confirming which critical point was found.
+//! conditions `R(u, p) = 0`, `tau(u, p) = 0` from the linearised (`K0 + p KG`) estimate, with
+//! the inertia of the tangent confirming which critical point was found (issue 13).
 //!
-//! Unknowns `(u, p)` and an approximate null vector `phi`. Each iteration assembles `R` and `K`
-//! at `(u, p)`, factors `K` once (banded `LDL^T`) and spends three solves on it:
+//! Unknowns `(u, p)` and an approximate null vector `phi`; `tau = phi^T K(u, p) phi` in strain
+//! form ([`softbeam_incremental::DiscreteProblem::second_variation`], `|phi| = 1`) is the test
+//! function of the scan. Each iteration assembles `R` and `K` at `(u, p)`, factors `K` once
+//! (banded `LDL^T`, kept even where its pivot growth would send [`Factor`] to the sparse LU:
+//! every result below is checked) and spends three solves on it:
 //!
-//! - one inverse-iteration step `phi <- K^-1 phi` (normalised): near the critical load `K` is
-//!   nearly singular, so each step reduces the error of `phi` by `|lambda_c / lambda_next|`;
+//! - one inverse-iteration step `phi <- K^-1 phi`: near the critical load `K` is nearly
+//!   singular, so each step reduces the error of `phi` by `|lambda_c / lambda_next|`;
 //! - the Newton correction `du = -K^-1 R` and the path tangent `t = du/dp = -K^-1 dR/dp`.
-//!   (Neither is projected against `phi`: near the critical load the component of `du` along
-//!   the mode is the round-off of `R` over `lambda`, negligible because `R` is small there, and
-//!   a projection with a not yet converged `phi` would add a mode component to the state that
-//!   Newton's criterion cannot see: at the critical load `u + c phi` is an equilibrium to
-//!   `O(c^2)`);
-//! - then the test function of the scan, `tau = phi^T K(u + du, p) phi` in strain form
-//!   ([`softbeam_incremental::DiscreteProblem::second_variation`]), and its derivative along
-//!   the path by a forward difference of step `h = 1e-7 |p|` along `(t, 1)`, give the Newton
-//!   step in the load `dp = -tau / tau'`; the state moves with it, `u <- u + du + dp t`.
+//!   Once the previous load step is below [`PROJECT_BELOW`] (`phi` converged, `du` small) the
+//!   component of `du` along `phi` is removed: it is the residual's over `lambda`, noise that
+//!   Newton's criterion cannot see (at the critical load `u + c phi` is an equilibrium to
+//!   `O(c^2)`). Earlier it is kept, and `t` is never projected: a projection with a not yet
+//!   converged `phi` would itself put a mode component into the state;
+//! - `tau` at the corrected state `u + du`, its derivative along the path by a forward
+//!   difference of step `h = 1e-7 p` along `(t, 1)`, and the load step to the root of the
+//!   quadratic through the previous iteration's `tau` with this value and slope (Newton's
+//!   `-tau / tau'` when there is none); the state moves with it, `u <- u + du + dp t`.
 //!
-//! The iteration stops at a state `(u, p)` where Newton's convergence criterion holds
-//! ([`softbeam_incremental::newton::criterion`], the tolerance of the fundamental path) and the
-//! load step is at most `rtol / 10` relative (quadratic convergence: the error of `p` is about
-//! that last step, which is the stated bound when `localised` is set).
+//! **Start.** One critical point: the unloaded state. Its iteration factors `K0`, takes
+//! [`UNLOADED_STEPS`] inverse-iteration steps from a fixed smooth vector (the softest mode of
+//! `K0`), and its load step is the Rayleigh quotient `-phi^T K0 phi / phi^T KG phi` of the
+//! linearised problem (`KG` the derivative of `K` along the linear path `(t, 1)`, by the same
+//! forward difference): the linearised estimate without the subspace iteration of
+//! [`crate::linear_buckling`], which costs four times the whole Newton search at 200
+//! elements. Several points (or when the first does not confirm): the estimates of
+//! `linear_buckling_to` and their modes, each start state predicted from the previous point.
+//! Pinned Timoshenko column, L/H = 20, 200 elements: the load error is 5e-3 after the first
+//! step (the pre-buckling deformation), 2e-8 after the second, 1e-15 after the third; four
+//! assemblies and five factorisations in all.
 //!
-//! **Confirmation.** At the converged point the tangent `K_c` is shifted by `+-sigma` with
+//! **End.** When the previous step was below [`FINAL_TRY`] the next evaluation first checks
+//! Newton's criterion ([`softbeam_incremental::newton::criterion`], the fundamental path's
+//! tolerance) and `tau` with the last slope, without factoring `K`: the point is accepted when
+//! the criterion holds and the load step is at most `rtol / 10` relative. The reported load is
+//! that of the evaluated equilibrium; quadratic convergence makes its error about that last
+//! step, within `rtol`, which is what `localised` states.
+//!
+//! **Confirmation.** The tangent `K_c` of the accepted state is shifted by `+-sigma`,
 //! `sigma = |tau'| CONFIRM_WIDTH p` (the change of the critical eigenvalue over a relative load
-//! change of `CONFIRM_WIDTH`), and both shifted matrices are factored: their stability indices
-//! (negative pivots minus the constraints', [`softbeam_incremental::DiscreteProblem::stability_index`])
-//! count the eigenvalues below `-sigma` and below `+sigma`. The point is confirmed as the
+//! change of [`CONFIRM_WIDTH`]), and both shifted matrices are factored: their stability
+//! indices ([`softbeam_incremental::DiscreteProblem::stability_index`], negative pivots minus
+//! the constraints') count the eigenvalues below `-sigma` and below `+sigma`. The point is the
 //! `k`-th critical point when they are `k - 1` and `k` (one simple eigenvalue near zero, `k - 1`
-//! below it), `tau' < 0` (the index rises with the load, as in the scan), and the mode is
-//! orthogonal to the load (a bifurcation, `|phi . f| / (|phi| |f|) < 1e-6`). Limit points are
-//! left to the scan, which confirms them by continuation. Any failure (Newton, factorisation,
-//! a point that does not confirm, a set of points that is not the first `count` in order)
-//! returns the reason, and [`super::critical_points`] runs the scan instead.
+//! below), `tau' < 0` (the index rises with the load, as the scan counts), and the mode is
+//! orthogonal to the load (a bifurcation, `|phi . f| / (|phi| |f|) < 1e-6`): limit points are
+//! left to the scan, which confirms them by continuation. The mode is then refined by inverse
+//! iteration on `K_c - sigma I` to the scan's residual `1e-12 ||K||_max`. Any failure (law
+//! limit, factorisation, a step leaving the estimate's neighbourhood, no convergence in
+//! [`MAX_ITERATIONS`], a point that does not confirm, orders that are not `1..=count`) returns
+//! its reason and [`super::critical_points`] runs the scan, which reports it
+//! ([`super::SearchMethod::Scan`]).
 
 use super::CriticalOptions;
 use softbeam_incremental::band::{BandLdlt, BandMatrix};
@@ -123,7 +143,7 @@ pub(super) enum Start<'a> {
 }
 
 /// Inverse-iteration steps on `K0` from the fixed start vector ([`Start::Unloaded`]).
-const UNLOADED_STEPS: usize = 2;
+const UNLOADED_STEPS: usize = 4;
 
 /// `|dp| / p` of the previous step below which the Newton correction of the state is projected
 /// against the mode (module docs): there the mode has converged (its error is reduced by
@@ -134,7 +154,7 @@ const PROJECT_BELOW: f64 = 1e-4;
 /// checks the criterion and `tau` before factoring, and factors only the two shifted tangents
 /// of the confirmation when both pass (quadratic convergence: the next step is about the
 /// square of this).
-const FINAL_TRY: f64 = 1e-6;
+const FINAL_TRY: f64 = 1e-5;
 
 /// Newton's method from `start`, then the inertia confirmation (module docs). Also returns the
 /// path tangent `du/dp` near the point (the predictor of a following estimate's start state)
@@ -167,6 +187,8 @@ pub(super) fn newton_point(
     let mut dp_prev = f64::INFINITY;
     let mut t_prev: Vec<f64> = Vec::new();
     let mut linear = None;
+    // (load, tau) of the previous iteration: the quadratic term of the load step.
+    let mut last_tau: Option<(f64, f64)> = None;
     let max_iterations = MAX_ITERATIONS.min(opts.newton.max_iterations);
     for it in 0..max_iterations {
         let first_unloaded = unloaded && it == 0;
@@ -180,12 +202,15 @@ pub(super) fn newton_point(
         stats.tangents += 1;
         stats.iterations += 1;
         let k = ev.tangent.ok_or("no tangent assembled")?;
+        // The round-off floor of the criterion (a product with |K|) only where it can decide:
+        // near convergence, after the first iteration.
+        let floor = it > 0 && dp_prev <= FINAL_TRY * p;
         let crit = criterion(
             &ev.residual,
             Some(&k),
             &u,
             newton_tol * d.force_scale(p),
-            it > 0,
+            floor,
         );
         if first_unloaded && !crit.holds() {
             return Err("the unloaded state is not the start of the path (fixed loads)".into());
@@ -215,7 +240,11 @@ pub(super) fn newton_point(
             phi = unit_like(solve(&phi)?, &phi)?;
         }
         let neg_r: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
-        let mut du = solve(&neg_r)?;
+        let mut du = if ev.residual.iter().all(|r| *r == 0.0) {
+            vec![0.0; n]
+        } else {
+            solve(&neg_r)?
+        };
         if dp_prev <= PROJECT_BELOW * p {
             // Near the critical load: the Newton correction's component along the (converged)
             // mode is the residual's over lambda, noise that the criterion cannot see.
@@ -240,7 +269,8 @@ pub(super) fn newton_point(
                 "the critical eigenvalue does not decrease with the load at p = {p:e} (slope {slope:e})"
             ));
         }
-        let dp = -tau / slope;
+        let dp = load_step(tau, slope, last_tau.map(|(q, t)| (q - p, t)));
+        last_tau = Some((p, tau));
         if !first_unloaded && dp.abs() > 0.5 * p.abs() {
             return Err(format!(
                 "the load step {dp:e} at p = {p:e} leaves the estimate's neighbourhood"
@@ -290,6 +320,28 @@ impl Solver {
         } else {
             Err("solution not finite".into())
         }
+    }
+}
+
+/// The load step to the root of `tau`: Newton's `-tau / slope`, or with a previous sample
+/// `(h, tau_h)` (at load offset `h`) the root nearest zero of the quadratic through it with
+/// value `tau` and slope `slope` at zero (the curvature of `tau` along the path removed from
+/// the step; Newton's step where the quadratic has no real root).
+fn load_step(tau: f64, slope: f64, previous: Option<(f64, f64)>) -> f64 {
+    let newton = -tau / slope;
+    let Some((h, tau_h)) = previous.filter(|(h, _)| *h != 0.0) else {
+        return newton;
+    };
+    let c = (tau_h - tau - slope * h) / (h * h);
+    let disc = slope * slope - 4.0 * c * tau;
+    if !(c.is_finite() && disc >= 0.0) {
+        return newton;
+    }
+    let x = -2.0 * tau / (slope + slope.signum() * disc.sqrt());
+    if x.is_finite() {
+        x
+    } else {
+        newton
     }
 }
 
