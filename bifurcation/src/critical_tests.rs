@@ -368,3 +368,199 @@ fn localised_is_set_from_the_bracket_not_assumed() {
     // Both are the same crossing to the looser tolerance.
     assert!((tight.points[0].p / loose.points[0].p - 1.0).abs() < 1e-9);
 }
+
+/// The fast path and the scan on one column: both results (or both failures' kinds), and the
+/// fast path's method.
+fn fast_and_scan(
+    law: LawKind,
+    bc: ColumnSupports,
+    s: f64,
+    res: Resolution,
+    count: usize,
+) -> (
+    Result<crate::critical::CriticalReport, CriticalError>,
+    Result<crate::critical::CriticalReport, CriticalError>,
+) {
+    let d = Discretisation::new(&Scene::column(law, s, bc, res)).unwrap();
+    let fast = critical_points(&d, count, &CriticalOptions::default());
+    let scan = critical_points(
+        &d,
+        count,
+        &CriticalOptions {
+            fast_path: false,
+            ..CriticalOptions::default()
+        },
+    );
+    (fast, scan)
+}
+
+#[test]
+fn the_fast_path_agrees_with_the_scan_to_1e_10() {
+    // Timoshenko (Lagrange), Euler-Bernoulli (Hermite) and the linear law, every support pair,
+    // L/H = 3, 5, 20, 100, modes 1-3 (fewer where the law has fewer: then the scan's outcome
+    // is the fast path's too, through its fallback).
+    use crate::critical::SearchMethod;
+    let mut newton = 0;
+    let mut total = 0;
+    for law in [
+        LawKind::Timoshenko,
+        LawKind::EulerBernoulli,
+        LawKind::Linear,
+    ] {
+        for bc in [
+            ColumnSupports::Pinned,
+            ColumnSupports::Clamped,
+            ColumnSupports::Cantilever,
+        ] {
+            for s in [3.0, 5.0, 20.0, 100.0] {
+                let res = Resolution {
+                    elements: 16,
+                    order: 2,
+                };
+                // The modes the law has at this L/H (closed form), at most 3.
+                let count = (1..=3)
+                    .take_while(|&m| closed_form(law, bc, s, m).is_ok())
+                    .count();
+                if count == 0 {
+                    continue;
+                }
+                let (fast, scan) = fast_and_scan(law, bc, s, res, count);
+                total += 1;
+                match (&fast, &scan) {
+                    (Ok(f), Ok(r)) => {
+                        assert_eq!(f.points.len(), r.points.len());
+                        for (a, b) in f.points.iter().zip(&r.points) {
+                            assert_eq!(a.order, b.order);
+                            assert_eq!(a.kind, b.kind);
+                            assert!(a.localised, "{law} {bc} s={s}: {a:?}");
+                            assert!(
+                                (a.p / b.p - 1.0).abs() <= 1e-10,
+                                "{law} {bc} s={s} mode {}: fast {} vs scan {} ({:e})",
+                                a.order,
+                                a.p,
+                                b.p,
+                                a.p / b.p - 1.0
+                            );
+                            // The same mode, up to sign.
+                            let c: f64 = a.mode.iter().zip(&b.mode).map(|(x, y)| x * y).sum();
+                            assert!((c.abs() - 1.0).abs() < 1e-6, "{law} {bc} s={s}: {c}");
+                        }
+                        if f.method == SearchMethod::Newton {
+                            newton += 1;
+                        } else {
+                            println!(
+                                "{law} {bc} s={s}: {:?} {:?}",
+                                f.method,
+                                f.points.iter().map(|c| c.p).collect::<Vec<_>>()
+                            );
+                        }
+                    }
+                    (Err(e), Err(g)) => {
+                        println!("{law} {bc} s={s}: both fail: {e}");
+                        assert_eq!(
+                            std::mem::discriminant(e),
+                            std::mem::discriminant(g),
+                            "{law} {bc} s={s}: {e} vs {g}"
+                        );
+                    }
+                    _ => panic!("{law} {bc} s={s}: fast {fast:?} vs scan {scan:?}"),
+                }
+            }
+        }
+    }
+    println!("fast path used in {newton} of {total} cases");
+}
+
+#[test]
+fn the_fast_path_confirms_the_mode_number_by_inertia() {
+    // Each point's order is the stability index just past it: equilibria solved 0.2% below and
+    // above give index k - 1 and k.
+    use crate::critical::SearchMethod;
+    use softbeam_incremental::{solve, Linearisation, NewtonOptions, Stats};
+    for (law, bc) in [
+        (LawKind::Timoshenko, ColumnSupports::Pinned),
+        (LawKind::EulerBernoulli, ColumnSupports::Clamped),
+        (LawKind::Linear, ColumnSupports::Cantilever),
+    ] {
+        let d = Discretisation::new(&Scene::column(
+            law,
+            20.0,
+            bc,
+            Resolution {
+                elements: 16,
+                order: 2,
+            },
+        ))
+        .unwrap();
+        let r = critical_points(&d, 3, &CriticalOptions::default()).unwrap();
+        assert_eq!(r.method, SearchMethod::Newton, "{law} {bc}");
+        for (i, c) in r.points.iter().enumerate() {
+            assert_eq!(c.order, i + 1);
+            assert!(c.bracket.0 < c.p && c.p < c.bracket.1);
+            for (f, want) in [(1.0 - 2e-3, i), (1.0 + 2e-3, i + 1)] {
+                // (Not from the critical state itself, where K is singular.)
+                let guess: Vec<f64> = c.state.iter().map(|v| f * v).collect();
+                let e = solve(
+                    &d,
+                    &guess,
+                    f * c.p,
+                    &NewtonOptions::default(),
+                    &mut Stats::default(),
+                )
+                .unwrap();
+                let lin = Linearisation::at(&d, &e.u, e.p).unwrap();
+                assert_eq!(
+                    d.stability_index(&lin.factor),
+                    Some(want),
+                    "{law} {bc} mode {} at {f} p_c",
+                    i + 1
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_fast_path_falls_back_to_the_scan_and_says_why() {
+    // Timoshenko cantilever at L/H = 5: the linearised estimate of mode 3 (1.43) is far from the
+    // finite-strain load (3.01), where the tangent's eigenvalue nearest zero does not decrease:
+    // no confirmed point, the scan runs, and the report names the reason.
+    use crate::critical::SearchMethod;
+    let res = Resolution {
+        elements: 16,
+        order: 2,
+    };
+    let (fast, scan) = fast_and_scan(LawKind::Timoshenko, ColumnSupports::Cantilever, 5.0, res, 3);
+    let (fast, scan) = (fast.unwrap(), scan.unwrap());
+    match &fast.method {
+        SearchMethod::Scan {
+            fallback: Some(why),
+        } => assert!(why.contains("linearised estimate"), "{why}"),
+        other => panic!("expected a fallback, got {other:?}"),
+    }
+    assert_eq!(scan.method, SearchMethod::Scan { fallback: None });
+    // The fallback is the scan: the same points; its counters include the attempt.
+    assert_eq!(fast.points, scan.points);
+    assert!(fast.stats.factorisations > scan.stats.factorisations);
+    // An unattainable rtol is not tried (the scan reports the point as not localised).
+    let d = Discretisation::new(&Scene::column(
+        LawKind::Linear,
+        20.0,
+        ColumnSupports::Pinned,
+        res,
+    ))
+    .unwrap();
+    let tight = critical_points(
+        &d,
+        1,
+        &CriticalOptions {
+            rtol: 1e-20,
+            ..CriticalOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(matches!(
+        &tight.method,
+        SearchMethod::Scan { fallback: Some(why) } if why.contains("floor")
+    ));
+}
