@@ -298,9 +298,11 @@ fn critical(
 /// `run(scene)`: runs a scene given as a TOML string or a dict of scene keys.
 #[pyfunction]
 fn run(py: Python<'_>, scene: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
-    let plan = scene_from(scene)?
-        .plan()
-        .map_err(|e| scene_error(e.to_string()))?;
+    let sf = scene_from(scene)?;
+    if sf.analysis.tolerance.is_some() {
+        return run_tolerance(py, &sf);
+    }
+    let plan = sf.plan().map_err(|e| scene_error(e.to_string()))?;
     let stop = AtomicBool::new(false);
     let seen: Mutex<Vec<TraceRecord>> = Mutex::new(Vec::new());
     let (result, interrupted) = run_interruptible(py, &stop, || {
@@ -338,6 +340,36 @@ fn run(py: Python<'_>, scene: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
                 .setattr("partial", records_to_columns(py, &partial)?)?;
             Err(err)
         }
+    }
+}
+
+/// `run(scene)` with `analysis.tolerance`: the chooser's result (as `softbeam run
+/// --tolerance`), with the choice (law, resolution, the two error estimates, reference,
+/// outcome) under `"choice"`; an unmet tolerance raises `SolverError` with the reason. The
+/// chooser is not interrupted (Ctrl-C takes effect when it returns).
+fn run_tolerance(py: Python<'_>, sf: &SceneFile) -> PyResult<Py<PyAny>> {
+    let stop = AtomicBool::new(false);
+    let (result, interrupted) = run_interruptible(py, &stop, || sf.run_with_choice());
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    match result {
+        Ok((_, Some(c))) if !c.met => Err(SolverError::new_err(format!(
+            "tolerance {:e} NOT met: {}",
+            c.tolerance, c.outcome
+        ))),
+        Ok((r, choice)) => {
+            let obj = result_to_py(py, &r)?;
+            if let Some(c) = choice {
+                let v = serde_json::to_value(&c)
+                    .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+                obj.bind(py).set_item("choice", json_to_py(py, &v)?)?;
+            }
+            Ok(obj)
+        }
+        Err(RunError::Input(e)) => Err(scene_error(e.to_string())),
+        Err(RunError::Cancelled(_)) => Err(SolverError::new_err("cancelled")),
+        Err(RunError::Runtime(msg)) => Err(SolverError::new_err(msg)),
     }
 }
 

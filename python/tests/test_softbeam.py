@@ -288,3 +288,38 @@ def test_keyboard_interrupt_stops_a_long_sweep_cleanly(root, tmp_path):
     # The running chunk of points finishes first (each point is a path of ~10 ms); 30 s is a
     # generous bound on a loaded 2-core machine, far below the minutes the sweep takes.
     assert waited < 30.0
+
+
+TOLERANCE_COLUMN = """
+[beam]
+law = "timoshenko"
+slenderness = {s}
+[supports]
+left = "pinned"
+right = "sliding"
+[[load]]
+kind = "end-force"
+at = "right"
+direction = [-1.0, 0.0]
+[analysis]
+kind = "critical"
+tolerance = 1e-3
+"""
+
+
+def test_run_honours_analysis_tolerance_like_the_cli(cli, tmp_path):
+    # L/H = 20: the chooser meets T = 1e-3 against the slab's closed form; the result and the
+    # choice equal the CLI's `run --format json` (same library call).
+    scene = TOLERANCE_COLUMN.format(s=20.0)
+    r = softbeam.run(scene)
+    c = r["choice"]
+    assert c["met"] is True and c["model_error"] <= 5e-4 and c["discretisation_error"] <= 5e-4
+    path = tmp_path / "t.toml"
+    path.write_text(scene)
+    out = subprocess.run([cli, "run", str(path), "--format", "json"], capture_output=True, text=True, check=True).stdout
+    want = json.loads(out)
+    assert c["law"] == want["tolerance"]["law"] == r["law"]
+    assert r["points"][0]["load"] == want["points"][0]["load"]
+    # L/H = 3: no law meets T/2 = 5e-4 (the best, consistent, is 6.1e-3 off): never a result.
+    with pytest.raises(softbeam.SolverError, match="NOT met"):
+        softbeam.run(TOLERANCE_COLUMN.format(s=3.0))
