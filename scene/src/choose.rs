@@ -52,7 +52,7 @@
 //! strip between platens for every mode, theory Sec. 9.2 and 14; the beam laws' platen column
 //! buckles in its sway mode at the pinned load `k L = n pi`); (2) the
 //! plane-strain strip (`beam.law = "plane-strain"`) on the levels `2s x 2`, `4s x 4`,
-//! `8s x 8` Q2 elements (`s = ceil(L/H)`), the finest being the reference with its own error
+//! `8s x 8` Q2 elements (`s = ceil(L/H)`, graded [`STRIP_GRADING`]:1 towards bonded faces), the finest being the reference with its own error
 //! estimated from the two finer levels as above (nominal order 2: the corners of bonded faces
 //! are singular); a strip whose observed order is below 1 is mesh-dependent: the choice is
 //! then made against the placeholder and reported as NOT verified (never as met), and so is
@@ -93,6 +93,11 @@ pub const CANDIDATE_LAWS: [LawKind; 6] = [
 
 /// The reference where neither an exact closed form nor the plane-strain strip applies.
 pub const PLACEHOLDER_REFERENCE: LawKind = LawKind::TimoshenkoExact;
+
+/// Grading of the strip's reference meshes towards bonded faces (longest / shortest element;
+/// the corners of a bonded face are singular). The meshes of `docs/strip.md`; no effect on a
+/// strip without a bonded face.
+pub const STRIP_GRADING: f64 = 8.0;
 
 /// A change below this relative size is round-off (the critical-load search converges to a few
 /// eps; continuation to its Newton tolerance).
@@ -461,6 +466,12 @@ impl Runner<'_> {
             "thickness_elements",
             toml::Value::Integer(ny as i64),
         );
+        set(
+            &mut t,
+            "resolution",
+            "grading",
+            toml::Value::Float(STRIP_GRADING),
+        );
         t
     }
 
@@ -470,11 +481,13 @@ impl Runner<'_> {
         let t = self.strip_variant(nx, ny);
         let sf = SceneFile::from_table(&t).map_err(|e| e.to_string())?;
         let plan = sf.plan().map_err(|e| e.to_string())?;
-        let unknowns = plan
-            .scene
-            .as_ref()
-            .and_then(|_| Discretisation::new(plan.scene.as_ref()?).ok())
-            .map_or(0, |d| d.ndof());
+        // The strip's own unknowns (displacement, plate and pressure dofs), not a beam's.
+        let unknowns = match (plan.scene.as_ref(), plan.strip) {
+            (Some(sc), Some(res)) => Discretisation::plane_strain(sc, res)
+                .ok()
+                .map_or(0, |d| d.ndof()),
+            _ => 0,
+        };
         // A failure past validation is marked: the strip takes the scene but did not solve it.
         let result = plan.run().map_err(|e| format!("SOLVER: {e}"))?;
         let q = quantities(&result, self.kind).ok_or("SOLVER: nothing comparable reported")?;
