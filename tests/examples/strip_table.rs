@@ -55,9 +55,12 @@ const GRADING: f64 = 8.0;
 /// Beam mesh: elements (order 3 for the shearable laws; EB-type laws use cubic Hermite).
 const BEAM_ELEMENTS: usize = 128;
 
-/// Largest accepted change between `BEAM_ELEMENTS / 2` and `BEAM_ELEMENTS` (relative): the
-/// beam columns' discretisation error is then below it (order 4 or more).
-const BEAM_CHECK: f64 = 2e-6;
+/// Largest accepted change between `BEAM_ELEMENTS / 2` and `BEAM_ELEMENTS` (relative). A
+/// converged law changes by about 1e-8 between the two (order 3 elements, `O(h^4)`), plus the
+/// 4-point interpolation along a post-buckled branch (below 1e-7 at the beams' `max_step =
+/// 0.02`; at 0.1 it was 1e-5, enough to flip this test); a law past its moment-capacity fold
+/// changes by 1e-3 or more. The printed percentages resolve 1e-5.
+const BEAM_CHECK: f64 = 1e-5;
 
 /// A cantilever case: `(L/H, F L^2/EI)`.
 type Case = (f64, f64);
@@ -341,13 +344,14 @@ fn platen_toml(law: &str, s: f64, res: &str) -> String {
         s,
         ("platen", "platen"),
         "kind = \"end-force\"\nat = \"right\"\ndirection = [-1.0, 0.0]",
-        // The strip: coarser steps (each costs a banded factorisation of ~1e4 unknowns) and a
-        // point budget that passes the 90-degree sway (about 50 points at L/H = 10); beams:
-        // fine steps, so the interpolation in the sway stays below BEAM_CHECK.
+        // The strip: steps of at most 0.1 (interpolation in the sway below 4e-6 relative at
+        // L/H = 10, measured against 0.03; 0.3 gave up to 7e-5) and a point budget that passes
+        // the 90-degree sway (about 40 points at L/H = 10); beams: finer steps, so the
+        // interpolation stays far below BEAM_CHECK.
         &if law == "plane-strain" {
-            "kind = \"post-buckling\"\nmode = 1\nmax_points = 80\nmax_step = 0.3".to_string()
+            "kind = \"post-buckling\"\nmode = 1\nmax_points = 80\nmax_step = 0.1".to_string()
         } else {
-            "kind = \"post-buckling\"\nmode = 1\nmax_points = 400\nmax_step = 0.1".to_string()
+            "kind = \"post-buckling\"\nmode = 1\nmax_points = 600\nmax_step = 0.02".to_string()
         },
         res,
     )
