@@ -361,8 +361,8 @@ fn run_tolerance(py: Python<'_>, sf: &SceneFile) -> PyResult<Py<PyAny>> {
         Ok((r, choice)) => {
             let obj = result_to_py(py, &r)?;
             if let Some(c) = choice {
-                let v = serde_json::to_value(&c)
-                    .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+                let v =
+                    serde_json::to_value(&c).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
                 obj.bind(py).set_item("choice", json_to_py(py, &v)?)?;
             }
             Ok(obj)
@@ -427,14 +427,29 @@ fn sweep(
         sweeps::scene_at(&base, &vs, p).map_err(|e| scene_error(e.to_string()))?;
     }
     let kinds = sweeps::kinds(&base, &vs, &pts);
-    let names = sweeps::columns(&vs, kinds);
+    // With `analysis.tolerance`: the CLI's `sweep --tolerance` (sampled choice, the choice
+    // columns `law, elements, ..., tolerance_met` in every row).
+    let tolerance = sweeps::scene_tolerance(&base).map(sweeps::Tolerance::new);
+    if let Some(t) = &tolerance {
+        // A chosen key (beam.law, resolution.*, analysis.tolerance) cannot also be varied.
+        sweeps::check_tolerance(&vs, t).map_err(scene_error)?;
+    }
+    let names = match &tolerance {
+        Some(_) => sweeps::tolerance_columns(&vs, kinds),
+        None => sweeps::columns(&vs, kinds),
+    };
     let stop = AtomicBool::new(false);
     let rows: Mutex<Vec<Vec<Value>>> = Mutex::new(Vec::with_capacity(pts.len()));
     let (res, interrupted) = run_interruptible(py, &stop, || {
-        sweeps::run_points(&base, &vs, &pts, kinds, &stop, |_, r| {
+        let sink = |_: &sweeps::Point, r: Vec<Value>| {
             rows.lock().unwrap_or_else(|e| e.into_inner()).push(r);
             Ok(())
-        })
+        };
+        match &tolerance {
+            Some(t) => sweeps::run_points_tolerance(&base, &vs, &pts, kinds, t, &stop, sink)
+                .map(|(complete, _)| complete),
+            None => sweeps::run_points(&base, &vs, &pts, kinds, &stop, sink),
+        }
     });
     let rows = rows.into_inner().unwrap_or_else(|e| e.into_inner());
     let cols = columns_to_py(py, &names, &rows)?;

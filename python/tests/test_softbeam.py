@@ -323,3 +323,15 @@ def test_run_honours_analysis_tolerance_like_the_cli(cli, tmp_path):
     # L/H = 3: no law meets T/2 = 5e-4 (the best, consistent, is 6.1e-3 off): never a result.
     with pytest.raises(softbeam.SolverError, match="NOT met"):
         softbeam.run(TOLERANCE_COLUMN.format(s=3.0))
+
+
+def test_sweep_with_analysis_tolerance_carries_the_choice_columns():
+    # The closed-form pinned column, T = 1e-2, L/H = 8..100: every row met, chosen law named
+    # (the CLI's `sweep --tolerance` columns); the sampled corners are chosen themselves.
+    scene = TOLERANCE_COLUMN.format(s=20.0).replace("tolerance = 1e-3", "tolerance = 1e-2")
+    s = softbeam.sweep(scene, {"beam.slenderness": [8.0, 12.0, 20.0, 50.0, 100.0]})
+    assert len(s["law"]) == 5
+    assert all(isinstance(x, str) and x for x in s["law"])
+    assert all(m is True for m in s["tolerance_met"])
+    assert s["choice"][0] == "sampled" and s["choice"][-1] == "sampled"
+    assert np.all(np.asarray(s["model_error"], dtype=float) <= 5e-3)
