@@ -322,20 +322,16 @@ fn discrete_record(
             Ok(r) => match r.points.get(mode as usize - 1) {
                 Some(c) => match unrepresentable(c.p, slenderness, mode) {
                     Some(why) => (None, None, None, why),
-                    None if model == Model::PlaneStrain => (
-                        finite(c.stretch_mid),
-                        finite(c.strain_mid),
-                        finite(c.p),
-                        strip_critical_note(mode as usize, c.stretch_mid)
-                            .unwrap_or_else(|| "ok".to_string()),
-                    ),
                     // strain_mid is 1 - a without cancellation (1 - stretch would lose it
-                    // at large L/H).
+                    // at large L/H). A strip point past 20% compression is not verified.
                     None => (
                         finite(c.stretch_mid),
                         finite(c.strain_mid),
                         finite(c.p),
-                        "ok".to_string(),
+                        (model == Model::PlaneStrain)
+                            .then(|| strip_critical_note(mode as usize, c.stretch_mid))
+                            .flatten()
+                            .unwrap_or_else(|| "ok".to_string()),
                     ),
                 },
                 None => {

@@ -32,19 +32,14 @@ use softbeam_incremental::{
     Discretisation, End, Load, LoadKind, Resolution, Scene, StripResolution, Support,
 };
 use softbeam_model::{LawKind, Support as Column};
+use softbeam_scene::choose::CANDIDATE_LAWS;
 use softbeam_scene::critical::{evaluate, Model};
 use softbeam_scene::{RunResult, SceneFile};
 use std::process::ExitCode;
 
-/// The beam laws compared (scene-file names), cheapest model first.
-const LAWS: [&str; 6] = [
-    "linear-unshearable",
-    "linear",
-    "eb",
-    "timoshenko",
-    "timoshenko-exact",
-    "consistent",
-];
+/// The beam laws compared, cheapest model first: the tolerance chooser's candidates (their
+/// `name()` is the scene-file name).
+const LAWS: [LawKind; 6] = CANDIDATE_LAWS;
 
 /// Strip meshes: elements across the thickness (along: `ny L/H`).
 const STRIP_NY: [usize; 3] = [2, 4, 8];
@@ -74,17 +69,6 @@ macro_rules! out {
         $o.push_str(&format!($($arg)*));
         $o.push('\n');
     }};
-}
-
-fn law_kind(name: &str) -> LawKind {
-    match name {
-        "linear-unshearable" => LawKind::LinearUnshearable,
-        "linear" => LawKind::Linear,
-        "eb" => LawKind::EulerBernoulli,
-        "timoshenko" => LawKind::Timoshenko,
-        "timoshenko-exact" => LawKind::TimoshenkoExact,
-        _ => LawKind::Consistent,
-    }
 }
 
 /// A path scene as TOML.
@@ -235,23 +219,15 @@ fn cantilever_toml(law: &str, s: f64, load_ei: f64, res: &str) -> String {
     )
 }
 
-/// Whether the path passed a fold (a law's moment-capacity fold: the rest of the path is on
-/// a mesh-dependent kinked branch, theory Sec. 12).
-fn folded(records: &[softbeam_scene::TraceRecord]) -> bool {
-    records.iter().any(|r| r.special == Some("fold"))
-}
-
-/// `-v/L` at `F L^2/EI = load_ei` (NaN past a fold: not meaningful), or where it stopped.
+/// `-v/L` at `F L^2/EI = load_ei`, or where the path stopped; a path that passed a fold (a
+/// law's moment-capacity fold: the rest is on a mesh-dependent kinked branch, theory Sec. 12;
+/// for the strip the corner's local instability) gives no value.
 fn cantilever_tip(toml: &str, load_ei: f64) -> Result<f64, String> {
     let (records, stop) = run_path(toml)?;
+    if let Some(f) = records.iter().find(|r| r.special == Some("fold")) {
+        return Err(format!("fold at {:.2} *", f.load_ei));
+    }
     match records.last() {
-        Some(_) if folded(&records) => {
-            let at = records
-                .iter()
-                .find(|r| r.special == Some("fold"))
-                .map_or(f64::NAN, |r| r.load_ei);
-            Err(format!("fold at {at:.2} *"))
-        }
         Some(r) if (r.load_ei - load_ei).abs() <= 1e-9 * load_ei => Ok(-r.tip_y),
         Some(r) => Err(format!("stops at {:.2} ({})", r.load_ei, short_stop(&stop))),
         None => Err(stop),
@@ -266,7 +242,7 @@ fn scene1(o: &mut String) -> Result<(), String> {
     out!(
         o,
         "| L/H | F L^2/EI | strip -v/L | strip error est. (rel.) | {} |",
-        LAWS.join(" | ")
+        LAWS.map(LawKind::name).join(" | ")
     );
     out!(o, "|---|---|---|---|{}", "---|".repeat(LAWS.len()));
     // (L/H, F L^2/EI) -> each law's relative error, for the observed order in H/L.
@@ -285,8 +261,12 @@ fn scene1(o: &mut String) -> Result<(), String> {
             let strip = StripValue::from_meshes(&strip);
             let mut laws = Vec::new();
             for law in LAWS {
-                let at =
-                    |n| cantilever_tip(&cantilever_toml(law, s, load_ei, &beam_res(n)), load_ei);
+                let at = |n| {
+                    cantilever_tip(
+                        &cantilever_toml(law.name(), s, load_ei, &beam_res(n)),
+                        load_ei,
+                    )
+                };
                 laws.push(match (at(BEAM_ELEMENTS / 2), at(BEAM_ELEMENTS)) {
                     (Ok(c), Ok(f)) => check_beam(c, f, false),
                     (_, Err(why)) | (Err(why), _) => LawCell::Note(why),
@@ -409,7 +389,7 @@ fn scene2(o: &mut String) -> Result<(), String> {
     out!(
         o,
         "| L/H | alpha | quantity | strip | strip error est. (rel.) | {} |",
-        LAWS.join(" | ")
+        LAWS.map(LawKind::name).join(" | ")
     );
     out!(o, "|---|---|---|---|---|{}", "---|".repeat(LAWS.len()));
     for s in [5.0, 10.0] {
@@ -424,21 +404,21 @@ fn scene2(o: &mut String) -> Result<(), String> {
             let strip_folded = strip.iter().any(|r| matches!(r, Ok((_, _, true))));
             let mut laws = Vec::new();
             for law in LAWS {
-                let at = |n| platen_at(&platen_toml(law, s, &beam_res(n)), sway);
+                let at = |n| platen_at(&platen_toml(law.name(), s, &beam_res(n)), sway);
                 laws.push((at(BEAM_ELEMENTS / 2), at(BEAM_ELEMENTS)));
             }
             for (q, name) in [(0usize, "F L^2/EI"), (1, "end shortening")] {
-                let pick3 = |v: &(f64, f64, bool)| if q == 0 { v.0 } else { v.1 };
+                let pick = |v: &(f64, f64, bool)| if q == 0 { v.0 } else { v.1 };
                 let lv: Vec<LawCell> = laws
                     .iter()
                     .map(|(c, f)| match (c, f) {
-                        (Ok(c), Ok(f)) => check_beam(pick3(c), pick3(f), f.2),
+                        (Ok(c), Ok(f)) => check_beam(pick(c), pick(f), f.2),
                         (_, Err(why)) | (Err(why), _) => LawCell::Note(why.clone()),
                     })
                     .collect();
                 let sv: Vec<Result<f64, String>> = strip
                     .iter()
-                    .map(|r| r.as_ref().map(pick3).map_err(Clone::clone))
+                    .map(|r| r.as_ref().map(pick).map_err(Clone::clone))
                     .collect();
                 let mark = if strip_folded { " (f)" } else { "" };
                 out!(
@@ -490,8 +470,8 @@ fn bonded_critical(s: f64, ny: usize) -> Result<f64, String> {
     }
 }
 
-/// A stop reason in a table cell: "an element inverts" for the step-continuity stop (for the
-/// strip it is an element that would invert: the corner crease, theory Sec. 14).
+/// A stop reason in a table cell, shortened: "no continuous step" for the step-continuity
+/// stop, "max. points" for the point budget.
 fn short_stop(stop: &str) -> String {
     if stop.contains("reversed in one step") {
         "no continuous step".into()
@@ -533,7 +513,7 @@ fn scene3(o: &mut String) -> Result<(), String> {
     out!(
         o,
         "| L/H | strip | strip error est. (rel.) | {} | slab, sliding clamps |",
-        LAWS.join(" | ")
+        LAWS.map(LawKind::name).join(" | ")
     );
     out!(o, "|---|---|---|{}---|", "---|".repeat(LAWS.len()));
     for s in [2.0, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 20.0] {
@@ -547,19 +527,18 @@ fn scene3(o: &mut String) -> Result<(), String> {
             }
             StripValue::Failed(why) => format!("no converged value | {why}"),
         };
-        for law in LAWS {
-            let r = evaluate(Model::Law(law_kind(law)), Column::Clamped, s, 1);
-            cells.push_str(&match (r.critical_load, &strip) {
-                (Some(p), StripValue::Converged { value, .. }) => format!(" | {}", pct(p, *value)),
-                (Some(p), StripValue::Failed(_)) => format!(" | {p:.5}"),
-                (None, _) => " | none".to_string(),
-            });
-        }
-        cells.push_str(&match (slab, &strip) {
+        // A closed-form load: its error against the strip, or itself where the strip has none.
+        let cell = |load: Option<f64>| match (load, &strip) {
             (Some(p), StripValue::Converged { value, .. }) => format!(" | {}", pct(p, *value)),
             (Some(p), StripValue::Failed(_)) => format!(" | {p:.5}"),
             (None, _) => " | none".to_string(),
-        });
+        };
+        for law in LAWS {
+            cells.push_str(&cell(
+                evaluate(Model::Law(law), Column::Clamped, s, 1).critical_load,
+            ));
+        }
+        cells.push_str(&cell(slab));
         out!(o, "| {s} | {cells} |");
     }
     o.push('\n');

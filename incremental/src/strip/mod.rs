@@ -848,8 +848,6 @@ impl StripDiscretisation {
             .max(f64::MIN_POSITIVE)
     }
 
-    /// False when `u_new` has a non-positive (or non-finite) `det F` at a Gauss point or a
-    /// node of some element (an element inverted between Gauss points).
     /// The smallest principal stretch of `F` over every Gauss point of the mesh (1 in the
     /// reference state; below [`SPURIOUS_ONSET_STRETCH`] the Q2 / P1-disc element's own
     /// compressed-element instabilities can appear, see there).
