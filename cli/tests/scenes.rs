@@ -142,10 +142,13 @@ fn cantilever_trace_is_the_library_path() {
     };
     let d = Discretisation::new(&sc).unwrap();
     let p_max = 10.0 / (3.0 * s * s);
+    // The scene's step rule for a trace without `analysis.max_step` (smooth to the eye).
     let opts = ContinuationOptions {
         max_points: 400,
         p_max,
         p_min: -p_max,
+        max_rotation_step: softbeam_cli::run::SMOOTH_ROTATION_STEP,
+        max_load_step: 10.0 / softbeam_cli::run::SMOOTH_LOAD_STEPS,
         ..ContinuationOptions::default()
     };
     let b = Continuation::new(&d, &vec![0.0; d.ndof()], 0.0, opts)

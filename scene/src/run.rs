@@ -17,6 +17,16 @@ use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
 
+/// Largest change of the end-section rotations per step of a default trace (rad, about
+/// 1.15 degrees): with [`SMOOTH_LOAD_STEPS`], the step rule that makes a default trace smooth
+/// to the eye (a 1 rad post-buckling path has at least 50 points). An explicit
+/// `analysis.max_step` replaces both by the user's bound.
+pub const SMOOTH_ROTATION_STEP: f64 = 0.02;
+
+/// A default trace with a load bound changes the load by at most this fraction of the bound
+/// per step (`analysis.max_load`: at least 50 points from zero to the bound).
+pub const SMOOTH_LOAD_STEPS: f64 = 50.0;
+
 /// Why a run failed: bad input (exit code 2) or a runtime failure (exit code 1).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum RunError {
@@ -549,7 +559,21 @@ impl Plan {
         max_points: usize,
         max_end_rotation: Option<f64>,
     ) -> ContinuationOptions {
+        // A default trace is smooth to the eye (see `SMOOTH_ROTATION_STEP`); an explicit
+        // `analysis.max_step` leaves the step to the user.
+        let (max_rotation_step, max_load_step) = match (self.max_step, max_load) {
+            (Some(_), _) => (f64::INFINITY, f64::INFINITY),
+            (None, bound) => (
+                SMOOTH_ROTATION_STEP,
+                bound.map_or(f64::INFINITY, |p| {
+                    let s = self.slenderness;
+                    3.0 * s * s * p.abs() / SMOOTH_LOAD_STEPS
+                }),
+            ),
+        };
         ContinuationOptions {
+            max_rotation_step,
+            max_load_step,
             max_points,
             p_max: max_load.unwrap_or(f64::INFINITY),
             p_min: if max_load.is_some() {

@@ -1,4 +1,6 @@
-//! `analysis.max_step`: a smaller continuation step gives more points on the same path.
+//! `analysis.max_step`: a smaller continuation step gives more points on the same path; without
+//! it the default trace is smooth (at most `SMOOTH_ROTATION_STEP` of end rotation per step,
+//! plus the quarter a step may exceed it by before it is rejected).
 
 use softbeam_scene::{RunResult, SceneFile};
 
@@ -35,7 +37,7 @@ fn path(extra: &str) -> softbeam_scene::PathResult {
 
 #[test]
 fn smaller_steps_give_more_points_on_the_same_path() {
-    let coarse = path("");
+    let coarse = path("max_step = 1.0");
     let fine = path("max_step = 0.01");
     assert!(
         fine.records.len() >= 4 * coarse.records.len(),
@@ -52,6 +54,37 @@ fn smaller_steps_give_more_points_on_the_same_path() {
         b.load
     );
     assert!((a.mid_deflection - b.mid_deflection).abs() < 1e-8);
+}
+
+#[test]
+fn the_default_trace_bounds_the_rotation_step_and_ends_where_the_explicit_one_does() {
+    let smooth = path("");
+    let coarse = path("max_step = 1.0");
+    let bound = softbeam_scene::run::SMOOTH_ROTATION_STEP * 1.25;
+    let largest = |p: &softbeam_scene::PathResult| {
+        p.records
+            .windows(2)
+            .map(|w| (w[1].tip_rotation - w[0].tip_rotation).abs())
+            .fold(0.0f64, f64::max)
+    };
+    assert!(largest(&smooth) <= bound, "{}", largest(&smooth));
+    assert!(
+        largest(&coarse) > 5.0 * bound,
+        "not vacuous: {}",
+        largest(&coarse)
+    );
+    // 1 rad at <= 0.025 rad per step.
+    assert!(smooth.records.len() >= 41, "{}", smooth.records.len());
+    let (a, b) = (
+        smooth.records.last().unwrap(),
+        coarse.records.last().unwrap(),
+    );
+    assert!(
+        (a.load - b.load).abs() < 1e-8 * a.load,
+        "{} vs {}",
+        a.load,
+        b.load
+    );
 }
 
 #[test]

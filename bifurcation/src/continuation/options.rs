@@ -144,6 +144,18 @@ pub struct ContinuationOptions {
     pub max_angle: f64,
     /// Largest step growth factor per accepted step (`> 1`).
     pub max_growth: f64,
+    /// Largest change per step of the end-section rotations `phi(0)` and `phi(L)` (rad; the
+    /// trace's `base_rotation` and `tip_rotation`), `> 0`; `+inf` (the default): no bound.
+    /// Each step is sized so that its change predicted by the tangent is at most this; a
+    /// step whose actual change exceeds it by more than a quarter is rejected and retried
+    /// shorter. A bound on what a plot of the trace shows, not on accuracy (`palc`).
+    #[serde(default = "unbounded")]
+    pub max_rotation_step: f64,
+    /// Largest change per step of the load in units of the load scale, `|dp| / p_ref` (of
+    /// `F L^2 / EI` by default), `> 0`; `+inf` (the default): no bound. Enforced like
+    /// [`Self::max_rotation_step`].
+    #[serde(default = "unbounded")]
+    pub max_load_step: f64,
     /// Newton tolerance: `||R||_inf <= rtol * force_scale(p)` (as in
     /// `softbeam_incremental::newton`).
     pub rtol: f64,
@@ -182,6 +194,8 @@ impl Default for ContinuationOptions {
             max_corrector_iterations: 12,
             max_angle: 0.3,
             max_growth: 2.0,
+            max_rotation_step: f64::INFINITY,
+            max_load_step: f64::INFINITY,
             rtol: 1e-10,
             load_scale: None,
             direction: Direction::IncreasingLoad,
@@ -192,6 +206,19 @@ impl Default for ContinuationOptions {
             localisation_tol: 1e-9,
             max_localisation_iterations: 60,
         }
+    }
+}
+
+fn unbounded() -> f64 {
+    f64::INFINITY
+}
+
+/// `v > 0`, `+inf` allowed (an absent bound).
+fn positive_or_unbounded(field: &'static str, v: f64) -> Result<(), OptionsError> {
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "> 0 (+inf: no bound)"))
     }
 }
 
@@ -261,6 +288,8 @@ impl ContinuationOptions {
         if !(self.max_growth.is_finite() && self.max_growth > 1.0) {
             return Err(invalid("max_growth", self.max_growth, "finite and > 1"));
         }
+        positive_or_unbounded("max_rotation_step", self.max_rotation_step)?;
+        positive_or_unbounded("max_load_step", self.max_load_step)?;
         if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
             return Err(invalid("rtol", self.rtol, "in (0, 1)"));
         }

@@ -53,7 +53,10 @@
 //! `max_angle`, or when a fold or branch point inside the step cannot be localised because the
 //! corrector fails inside its bracket (the step jumped to another branch; `events::scan`). After an accepted step with `k` iterations and tangent turn `alpha`,
 //! `ds <- ds * min(sqrt(target / k) in [1/2, max_growth], max_angle / (2 alpha))`, clamped to
-//! `[ds_min, ds_max]`. A failure at `ds_min` stops the run ([`StopReason::StepTooSmall`], or
+//! `[ds_min, ds_max]`, and bounded by the plotted measures: at most `max_rotation_step /
+//! |dphi/ds|` and `max_load_step / |dp/ds / p_ref|` (rates from the base tangent; `phi` the
+//! end-section rotations), a step whose actual change exceeds its bound by more than a
+//! quarter being rejected and retried at `0.9` of the bounded length. A failure at `ds_min` stops the run ([`StopReason::StepTooSmall`], or
 //! [`StopReason::LawLimit`] when the cause was the law's domain).
 //!
 //! ## Natural parameter
@@ -465,10 +468,17 @@ impl<'a> Continuation<'a> {
     /// One accepted step: fills `pending` (special points, then the new point) or sets `stop`.
     fn advance(&mut self) {
         let o = self.opts.clone();
-        let mut ds = self.ds;
+        let mut ds = self.ds.min(self.measure_bounded_step()).max(o.ds_min);
         let (found, sol, angle) = loop {
             match self.correct_step(ds) {
                 Ok(sol) => {
+                    let (dphi, dload) = self.measure_change(&sol.st.u, sol.st.p);
+                    let over = (dphi / o.max_rotation_step).max(dload / o.max_load_step);
+                    if over > 1.25 && ds > o.ds_min {
+                        self.rejected += 1;
+                        ds = (ds * 0.9 / over).max(o.ds_min);
+                        continue;
+                    }
                     let t = &sol.st.tangent;
                     let c = self
                         .metric
@@ -545,6 +555,48 @@ impl<'a> Continuation<'a> {
             convex,
             curvature,
         };
+    }
+
+    /// Changes of the plotted measures from the base to `(u, p)`: the larger change of the
+    /// end-section rotations (rad) and `|dp| / p_ref`.
+    fn measure_change(&self, u: &[f64], p: f64) -> (f64, f64) {
+        let a = self.disc.measures(&self.base.u);
+        let b = self.disc.measures(u);
+        let dphi = (b.tip_rotation - a.tip_rotation)
+            .abs()
+            .max((b.base_rotation - a.base_rotation).abs());
+        (dphi, (p - self.base.p).abs() * self.metric.wp.sqrt())
+    }
+
+    /// The largest step whose changes predicted by the base tangent meet
+    /// [`ContinuationOptions::max_rotation_step`] and [`ContinuationOptions::max_load_step`]:
+    /// `min(max_rotation_step / |dphi/ds|, max_load_step / |dp/ds / p_ref|)`, the rotation
+    /// rate by a forward difference along the tangent (`1e-6`, the measures are smooth).
+    fn measure_bounded_step(&self) -> f64 {
+        let o = &self.opts;
+        if o.max_rotation_step.is_infinite() && o.max_load_step.is_infinite() {
+            return f64::INFINITY;
+        }
+        const EPS: f64 = 1e-6;
+        let t = &self.base.t;
+        let probe: Vec<f64> = self
+            .base
+            .u
+            .iter()
+            .zip(&t.u)
+            .map(|(a, d)| a + EPS * d)
+            .collect();
+        let (dphi, _) = self.measure_change(&probe, self.base.p);
+        let rate_phi = dphi / EPS;
+        let rate_load = t.p.abs() * self.metric.wp.sqrt();
+        let bound = |limit: f64, rate: f64| {
+            if rate > 0.0 && rate.is_finite() {
+                limit / rate
+            } else {
+                f64::INFINITY
+            }
+        };
+        bound(o.max_rotation_step, rate_phi).min(bound(o.max_load_step, rate_load))
     }
 
     fn fail(&mut self, ds: f64, fail: StepFailure) {
