@@ -51,11 +51,11 @@ pub fn parse_mode(s: &str) -> Result<u32, String> {
     }
 }
 
-/// Parses `--elements`: an integer in `1..=1000000`.
+/// Parses `--elements`: an integer in `1..=100000`.
 pub fn parse_elements(s: &str) -> Result<usize, String> {
     match s.trim().parse::<usize>() {
         Ok(n) if (1..=softbeam_incremental::scene::MAX_ELEMENTS).contains(&n) => Ok(n),
-        _ => Err(format!("`{s}`: elements must be an integer in 1..=1000000")),
+        _ => Err(format!("`{s}`: elements must be an integer in 1..=100000")),
     }
 }
 

@@ -51,8 +51,7 @@ fn read_scene(path: &Path) -> Result<(String, SceneFile), (u8, String)> {
 
 fn run_scene(path: &Path) -> Result<RunResult, (u8, String)> {
     let (_, scene) = read_scene(path)?;
-    scene
-        .run()
+    crate::progress::with_spinner(&format!("running {}", path.display()), || scene.run())
         .map_err(|e| (e.exit_code(), format!("error: {}: {e}", path.display())))
 }
 
@@ -107,8 +106,14 @@ pub fn critical(
                 elements: elements.unwrap_or(along),
                 order: order.unwrap_or(d.order),
             };
-            critical::evaluate_discrete(model, bc, slenderness, mode, res)
-                .map_err(|e| (e.exit_code(), format!("error: {e}")))?
+            let what = format!(
+                "critical load, {} elements of order {}",
+                res.elements, res.order
+            );
+            crate::progress::with_spinner(&what, || {
+                critical::evaluate_discrete(model, bc, slenderness, mode, res)
+            })
+            .map_err(|e| (e.exit_code(), format!("error: {e}")))?
         }
     };
     let stdout = std::io::stdout();

@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 2 bad input (clap's usage errors included), 1 runtime failures.
 
 mod commands;
+mod progress;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use softbeam_cli::args::{self, Model, ModelList};
@@ -88,7 +89,7 @@ enum Command {
         /// analytic (closed form; the slab is analytic only) | discrete
         #[arg(long, value_enum, default_value = "analytic")]
         method: CriticalMethod,
-        /// Elements of the discrete column, 1..=1000000 (default 64; --method discrete only)
+        /// Elements of the discrete column, 1..=100000 (1..=2000 for unshearable laws) (default 64; --method discrete only)
         #[arg(long, allow_hyphen_values = true, value_parser = args::parse_elements)]
         elements: Option<usize>,
         /// Lagrange degree of shearable laws, 1..=4 (default 2; --method discrete only)

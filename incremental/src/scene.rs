@@ -8,9 +8,20 @@ use serde::{Deserialize, Serialize};
 use softbeam_model::LawKind;
 use thiserror::Error;
 
-/// Largest number of elements a scene may ask for (a safeguard against hostile input; a
-/// 10^6-element beam already needs ~10^7 unknowns' worth of memory traffic per Newton step).
-pub const MAX_ELEMENTS: usize = 1_000_000;
+/// Largest number of (Lagrange) elements a scene may ask for: where round-off starts to cost
+/// digits. Measured relative change of the discrete critical load against 1000 elements
+/// (Timoshenko law, pinned, quadratic elements, `critical_work` example): `L/H = 20`: 1e-12 at
+/// 3e4 elements, 1.4e-10 at 1e5, 2e-9 at 2e5, 7e-8 at 6e5 (where the fast path can no longer
+/// confirm the point and the scan takes ~8 minutes), 3e-7 at 1e6 (15 minutes, 5.8 GB);
+/// `L/H = 100`: 7e-12 at 3e4, 5e-8 at 1e5. A search at the limit takes seconds.
+pub const MAX_ELEMENTS: usize = 100_000;
+
+/// Largest number of cubic Hermite elements (the unshearable laws): their bending stiffness
+/// grows as `N^3` against the `N^-1` of the load's geometric stiffness, so round-off eats the
+/// critical point much sooner. Measured (EB law, pinned): the critical load changes by at most
+/// 1.2e-10 from 1000 to 2000 elements at `L/H` = 5, 20, 100 and 1000; at 3000 elements the
+/// search fails or loses 3e-8 at every one of these slendernesses.
+pub const MAX_HERMITE_ELEMENTS: usize = 2_000;
 
 /// One end of the beam.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -304,7 +315,18 @@ impl Scene {
             return Err(invalid(
                 "resolution.elements",
                 s.resolution.elements as f64,
-                "an integer in 1..=1000000",
+                "an integer in 1..=100000",
+            ));
+        }
+        let law = s.law.law();
+        if law.shear() == softbeam_model::Constraint::Fixed
+            && s.resolution.elements > MAX_HERMITE_ELEMENTS
+        {
+            return Err(invalid(
+                "resolution.elements",
+                s.resolution.elements as f64,
+                "an integer in 1..=2000 for an unshearable law (cubic Hermite elements lose \
+                 digits to round-off beyond)",
             ));
         }
         if !(1..=4).contains(&s.resolution.order) {

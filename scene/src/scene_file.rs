@@ -284,7 +284,7 @@ pub struct AnalysisSpec {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ResolutionSpec {
-    /// Number of elements, `1..=1000000` (default 64).
+    /// Number of elements, `1..=100000` (`1..=2000` for unshearable laws; default 64).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub elements: Option<i64>,
     /// Lagrange degree of shearable laws, `1..=4` (default 2); must be 2 for `plane-strain`.

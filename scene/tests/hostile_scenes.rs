@@ -10,7 +10,7 @@ use softbeam_scene::RunResult;
 use std::path::{Path, PathBuf};
 
 /// Largest number of elements a plan may have (`resolution.elements`).
-const MAX_ELEMENTS: usize = 1_000_000;
+const MAX_ELEMENTS: usize = 100_000;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
