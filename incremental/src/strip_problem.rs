@@ -222,9 +222,10 @@ impl DiscreteProblem for StripProblem {
     fn attainable_rtol(&self) -> f64 {
         1e-10
     }
-    fn step_is_continuous(&self, u_old: &[f64], u_new: &[f64]) -> bool {
-        self.strip.step_is_continuous(u_old, u_new)
-    }
+    // No `step_is_continuous` override: a trial with `det F <= 0` at a Gauss point fails in
+    // `evaluate` itself (`Inverted`, reported as the domain's edge), so the solvers' damping
+    // and step rejection see it once, under its own name, instead of twice and as a
+    // "centreline tangent reversed".
     /// Midline point displacement and the rotation of the cross-section's chord (bottom to
     /// top corner), quadratic along the axis like the mesh.
     fn field(&self, u: &[f64], x: f64) -> (f64, f64, f64) {
