@@ -77,6 +77,10 @@ pub fn free_components(shear: Constraint, extension: Constraint) -> Vec<usize> {
 
 /// Validates that every strain component is finite and `a > 0`.
 pub(crate) fn check_basic(e: &Strain) -> Result<(), LawLimit> {
+    // Fast path (the assembly calls this at every Gauss point).
+    if e.ext.is_finite() && e.gamma.is_finite() && e.kappa.is_finite() && e.a() > 0.0 {
+        return Ok(());
+    }
     for (name, value) in [("a - 1", e.ext), ("gamma", e.gamma), ("kappa H", e.kappa)] {
         if !value.is_finite() {
             return Err(LawLimit::NonFinite { name, value });

@@ -68,31 +68,43 @@ fn neo_hookean_membrane(e: &Strain) -> (f64, f64, f64) {
     )
 }
 
+/// The paper's law and its unshearable form: energy, forces and tangent in one pass with a
+/// single division (powers of `1/a`), ~35 flops.
 fn truncated(e: &Strain, shear: bool) -> (f64, Forces, Matrix3<f64>) {
     let a = e.a();
     let g = if shear { e.gamma } else { 0.0 };
     let k = e.kappa;
-    let (wm, nm, dm) = neo_hookean_membrane(e);
-    let a2 = a * a;
-    let a6 = a2 * a2 * a2;
-    let a7 = a6 * a;
-    let energy = wm + 0.5 * g * g + k * k / (6.0 * a6);
+    let ia = 1.0 / a;
+    let ia2 = ia * ia;
+    let ia3 = ia2 * ia;
+    let ia4 = ia2 * ia2;
+    let ia6 = ia4 * ia2;
+    let ia7 = ia6 * ia;
+    // Membrane part (1/2)(a - 1/a)^2 = (1/2)((a^2 - 1)/a)^2, its derivative a - a^-3 and
+    // second derivative 1 + 3 a^-4, free of cancellation near a = 1.
+    let w = a2_minus_1(e.ext);
+    let wa = w * ia;
+    let wm = 0.5 * wa * wa;
+    let nm = w * (a * a + 1.0) * ia3;
+    let dm = 1.0 + 3.0 * ia4;
+    let kk = k * k;
+    let energy = wm + 0.5 * g * g + kk * ia6 * (1.0 / 6.0);
     let f = Forces {
-        n: nm - k * k / a7,
+        n: nm - kk * ia7,
         s: g,
-        m: k / (3.0 * a6),
+        m: k * ia6 * (1.0 / 3.0),
     };
     let gg = if shear { 1.0 } else { 0.0 };
     let t = Matrix3::new(
-        dm + 7.0 * k * k / (a7 * a),
+        dm + 7.0 * kk * ia7 * ia,
         0.0,
-        -2.0 * k / a7,
+        -2.0 * k * ia7,
         0.0,
         gg,
         0.0,
-        -2.0 * k / a7,
+        -2.0 * k * ia7,
         0.0,
-        1.0 / (3.0 * a6),
+        ia6 * (1.0 / 3.0),
     );
     (energy, f, t)
 }
