@@ -79,6 +79,14 @@ impl BandMatrix {
         self.data[k] += v;
     }
 
+    /// Column `j` of the stored lower band: entry `d` is `(j + d, j)`, `d = 0..=kd` (entries
+    /// past row `n - 1` are padding and must stay zero). For scattering element blocks directly.
+    #[inline]
+    pub fn band_column_mut(&mut self, j: usize) -> &mut [f64] {
+        let w = self.kd + 1;
+        &mut self.data[j * w..(j + 1) * w]
+    }
+
     /// `y = K x`.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.n];
