@@ -10,15 +10,21 @@
 //!   is `O(h^p)` and critical loads converge as `O(h^(2p))`;
 //! - unshearable laws (`gamma = 0` exactly): cubic Hermite elements for `(u, v)` with nodal
 //!   dofs `(u, u', v, v')`, `phi = atan2(y', x')`, 3-point Gauss; critical loads `O(h^4)`.
+//!
+//! Storage is O(1) per element: the mesh is uniform, the shape functions are tabulated once at
+//! the reference Gauss points ([`crate::element::Reference`]) and interior nodes own
+//! consecutive unknowns, so only the two end nodes carry explicit (support) dof maps. The
+//! element kernels are in [`crate::element`].
 
 use crate::band::BandMatrix;
+use crate::element::{self, Reference, Work, MAX_LOCAL};
 use crate::kinematics::{self, StrainPoint};
 use crate::problem::DiscreteProblem;
 pub use crate::problem::Discretisation;
 use crate::quadrature::gauss_legendre;
 use crate::scene::{End, LoadKind, Scene, SceneError, Support};
 use crate::shape;
-use nalgebra::{DMatrix, DVector, Vector4};
+use nalgebra::Vector4;
 use softbeam_model::{Constraint, LawLimit, SectionLaw, Strain};
 use thiserror::Error;
 
@@ -76,21 +82,80 @@ pub struct Evaluation {
     pub tangent: Option<BandMatrix>,
 }
 
-#[derive(Debug, Clone)]
-struct Element {
-    /// Element-local dof -> list of (global dof, coefficient).
-    map: Vec<Vec<(usize, f64)>>,
-    xa: f64,
-    h: f64,
-    /// Per Gauss point: (weight * h/2, X^, B (4 x nloc)).
-    points: Vec<(f64, f64, DMatrix<f64>)>,
-}
-
-/// Largest number of element-local dofs (Lagrange degree 4: 5 nodes x 3 dofs).
-const MAX_LOCAL: usize = 15;
-
 /// Local dof -> list of (global dof, coefficient).
 type DofMap = Vec<(usize, f64)>;
+
+/// The dof map, in O(1) memory: an interior node `n` owns the `nd` consecutive unknowns from
+/// `left_count + (n - 1) nd` (identity, coefficient 1); only the two end nodes, whose supports
+/// leave a subspace free, carry explicit maps.
+#[derive(Debug, Clone)]
+struct DofLayout {
+    /// Dofs per node.
+    nd: usize,
+    /// Number of nodes.
+    nn: usize,
+    /// Node 0: per node component, its (global dof, coefficient) list.
+    left: Vec<DofMap>,
+    /// Node `nn - 1`.
+    right: Vec<DofMap>,
+    /// Number of unknowns node 0 owns.
+    left_count: usize,
+}
+
+impl DofLayout {
+    /// First unknown of interior node `n` (`0 < n < nn - 1`).
+    #[inline]
+    fn first(&self, n: usize) -> usize {
+        self.left_count + (n - 1) * self.nd
+    }
+
+    /// Calls `f(global, coefficient)` for each unknown that component `k` of node `n` depends on.
+    #[inline]
+    fn for_each(&self, n: usize, k: usize, mut f: impl FnMut(usize, f64)) {
+        if n == 0 {
+            self.left[k].iter().for_each(|&(g, c)| f(g, c));
+        } else if n == self.nn - 1 {
+            self.right[k].iter().for_each(|&(g, c)| f(g, c));
+        } else {
+            f(self.first(n) + k, 1.0);
+        }
+    }
+
+    /// The (global dof, coefficient) list of component `k` of node `n`.
+    fn node_map(&self, n: usize, k: usize) -> DofMap {
+        let mut m = Vec::new();
+        self.for_each(n, k, |g, c| m.push((g, c)));
+        m
+    }
+}
+
+/// Most (global dof, coefficient) entries one local dof can have: one per free column of its
+/// node's support basis (at most 4).
+const MAX_ENTRIES: usize = 4 * MAX_LOCAL;
+
+/// The dof map of one element on the stack: local dof `l` depends on
+/// `entries[start[l]..start[l + 1]]`.
+struct LocalMap {
+    nloc: usize,
+    start: [usize; MAX_LOCAL + 1],
+    entries: [(usize, f64); MAX_ENTRIES],
+}
+
+impl LocalMap {
+    #[inline]
+    fn dof(&self, l: usize) -> &[(usize, f64)] {
+        &self.entries[self.start[l]..self.start[l + 1]]
+    }
+
+    /// Local values `d_l = sum c u[g]`.
+    fn gather(&self, u: &[f64]) -> [f64; MAX_LOCAL] {
+        let mut d = [0.0; MAX_LOCAL];
+        for (l, v) in d[..self.nloc].iter_mut().enumerate() {
+            *v = self.dof(l).iter().map(|&(g, c)| c * u[g]).sum();
+        }
+        d
+    }
+}
 
 /// A couple on a Hermite end node: the maps of its `(u', v')` dofs and `C / s`.
 type EndCouple = ([DofMap; 2], f64);
@@ -99,7 +164,21 @@ type EndCouple = ([DofMap; 2], f64);
 #[derive(Debug, Clone, Default)]
 struct LoadSet {
     linear: Vec<f64>,
+    /// The indices of the non-zero entries of `linear` when they are few (point and end
+    /// loads), so that applying the load costs O(1) instead of O(ndof); `None`: dense.
+    sparse: Option<Vec<usize>>,
     moments: Vec<EndCouple>,
+}
+
+impl LoadSet {
+    /// Calls `f(g, f_g)` for every non-zero entry of the linear load (all entries if dense).
+    #[inline]
+    fn for_each_linear(&self, mut f: impl FnMut(usize, f64)) {
+        match &self.sparse {
+            Some(idx) => idx.iter().for_each(|&g| f(g, self.linear[g])),
+            None => self.linear.iter().enumerate().for_each(|(g, &v)| f(g, v)),
+        }
+    }
 }
 
 /// The discretised beam scene: implements the equilibrium problem ([`DiscreteProblem`]).
@@ -110,9 +189,13 @@ pub struct BeamDiscretisation {
     family: Family,
     /// Nodal positions `X / L`.
     nodes: Vec<f64>,
-    /// Per node: local dof -> (global dof, coefficient) list.
-    node_map: Vec<Vec<Vec<(usize, f64)>>>,
-    elements: Vec<Element>,
+    /// Lagrange degree (1 for Hermite): element `e` has nodes `e order ..= (e + 1) order`.
+    order: usize,
+    /// Number of elements.
+    ne: usize,
+    layout: DofLayout,
+    /// Shape functions at the reference Gauss points.
+    reference: Reference,
     ndof: usize,
     kd: usize,
     fixed: LoadSet,
@@ -220,16 +303,14 @@ impl BeamDiscretisation {
             }
         };
         let ne = scene.resolution.elements;
-        let (order, nq) = match family {
-            Family::Timoshenko { order } => (order, order),
-            Family::EulerBernoulli => (1, 3),
+        let order = match family {
+            Family::Timoshenko { order } => order,
+            Family::EulerBernoulli => 1,
         };
         let nn = ne * order + 1;
         let nodes: Vec<f64> = (0..nn).map(|i| i as f64 / (nn - 1) as f64).collect();
         let nd = family.node_dofs();
-        // Dof map.
-        let mut node_map = Vec::with_capacity(nn);
-        let mut next = 0usize;
+        // Dof map: supports act on the end nodes only; interior nodes own `nd` unknowns each.
         // A platen removes the rigid transverse translation when the other end leaves it free.
         let hold_left = scene.left == Support::Platen && !scene.right.fixes_transverse();
         let hold_right =
@@ -238,66 +319,63 @@ impl BeamDiscretisation {
             axial: Support::loaded_axially(&scene.loads, end),
             transverse: !hold,
         };
-        for i in 0..nn {
-            let (sup, pf) = if i == 0 {
-                (scene.left, platen(End::Left, hold_left))
-            } else if i == nn - 1 {
-                (scene.right, platen(End::Right, hold_right))
-            } else {
-                (Support::Free, PlatenFreedom::default())
-            };
-            let cols = support_basis(family, &sup, pf);
-            let mut local: Vec<Vec<(usize, f64)>> = vec![Vec::new(); nd];
-            for col in &cols {
+        let end_map = |sup: &Support, pf: PlatenFreedom, next: &mut usize| -> Vec<DofMap> {
+            let mut local: Vec<DofMap> = vec![Vec::new(); nd];
+            for col in &support_basis(family, sup, pf) {
                 for (k, &c) in col.iter().enumerate() {
                     if c != 0.0 {
-                        local[k].push((next, c));
+                        local[k].push((*next, c));
                     }
                 }
-                next += 1;
+                *next += 1;
             }
-            node_map.push(local);
-        }
+            local
+        };
+        let mut next = 0usize;
+        let left = end_map(&scene.left, platen(End::Left, hold_left), &mut next);
+        let left_count = next;
+        next += (nn - 2) * nd;
+        let right = end_map(&scene.right, platen(End::Right, hold_right), &mut next);
         let ndof = next;
-        let (gx, gw) = gauss_legendre(nq);
-        let mut elements = Vec::with_capacity(ne);
-        let mut kd = 0usize;
-        for e in 0..ne {
-            let xa = nodes[e * order];
-            let xb = nodes[(e + 1) * order];
-            let h = xb - xa;
-            let enodes: Vec<usize> = (e * order..=(e + 1) * order).collect();
-            let map: Vec<Vec<(usize, f64)>> = enodes
-                .iter()
-                .flat_map(|&n| node_map[n].iter().cloned())
-                .collect();
-            let gl: Vec<usize> = map.iter().flatten().map(|(g, _)| *g).collect();
-            if let (Some(lo), Some(hi)) = (gl.iter().min(), gl.iter().max()) {
-                kd = kd.max(hi - lo);
-            }
-            let nloc = map.len();
-            let points = gx
-                .iter()
-                .zip(&gw)
-                .map(|(&xi, &w)| {
-                    let b = b_matrix(family, order, h, xi, nloc);
-                    (w * h / 2.0, xa + (xi + 1.0) * h / 2.0, b)
-                })
-                .collect();
-            elements.push(Element { map, xa, h, points });
-        }
+        let layout = DofLayout {
+            nd,
+            nn,
+            left,
+            right,
+            left_count,
+        };
+        let reference = match family {
+            Family::Timoshenko { order } => Reference::lagrange(order),
+            Family::EulerBernoulli => Reference::hermite(),
+        };
         let mut d = Self {
             scene,
             law,
             family,
             nodes,
-            node_map,
-            elements,
+            order,
+            ne,
+            layout,
+            reference,
             ndof,
-            kd,
+            kd: 0,
             fixed: LoadSet::default(),
             scaled: LoadSet::default(),
         };
+        // Half-bandwidth: the widest spread of unknowns one element couples.
+        // Elements 1..ne-2 all couple the same spread.
+        d.kd = [0, 1.min(ne - 1), ne - 1]
+            .into_iter()
+            .map(|e| {
+                let m = d.local_map(e);
+                let gl = m.entries[..m.start[m.nloc]].iter().map(|&(g, _)| g);
+                match (gl.clone().min(), gl.max()) {
+                    (Some(lo), Some(hi)) => hi - lo,
+                    _ => 0,
+                }
+            })
+            .max()
+            .unwrap_or(0);
         d.fixed = d.load_set(true);
         d.scaled = d.load_set(false);
         Ok(d)
@@ -375,6 +453,7 @@ impl BeamDiscretisation {
     fn load_set(&self, fixed: bool) -> LoadSet {
         let mut set = LoadSet {
             linear: vec![0.0; self.ndof],
+            sparse: None,
             moments: Vec::new(),
         };
         let s = self.scene.slenderness;
@@ -384,9 +463,7 @@ impl BeamDiscretisation {
         };
         let last = self.nodes.len() - 1;
         let add_node = |set: &mut LoadSet, node: usize, k: usize, v: f64| {
-            for &(g, c) in &self.node_map[node][k] {
-                set.linear[g] += c * v;
-            }
+            self.layout.for_each(node, k, |g, c| set.linear[g] += c * v);
         };
         for load in self.scene.loads.iter().filter(|l| l.fixed == fixed) {
             match load.kind {
@@ -400,20 +477,21 @@ impl BeamDiscretisation {
                     match self.family {
                         Family::Timoshenko { .. } => add_node(&mut set, n, iphi, moment / s),
                         Family::EulerBernoulli => set.moments.push((
-                            [self.node_map[n][1].clone(), self.node_map[n][3].clone()],
+                            [self.layout.node_map(n, 1), self.layout.node_map(n, 3)],
                             moment / s,
                         )),
                     }
                 }
                 LoadKind::Distributed { force } => {
                     let (gx, gw) = gauss_legendre(6);
-                    for el in &self.elements {
+                    for e in 0..self.ne {
+                        let (_, h) = self.geometry(e);
+                        let map = self.local_map(e);
                         for (&xi, &w) in gx.iter().zip(&gw) {
-                            let nv = self.value_rows(el, xi);
-                            for (l, m) in el.map.iter().enumerate() {
-                                let val =
-                                    w * el.h / 2.0 * (nv.0[l] * force[0] + nv.1[l] * force[1]);
-                                for &(g, c) in m {
+                            let nv = self.value_rows(h, xi);
+                            for l in 0..map.nloc {
+                                let val = w * h / 2.0 * (nv.0[l] * force[0] + nv.1[l] * force[1]);
+                                for &(g, c) in map.dof(l) {
                                     set.linear[g] += c * val;
                                 }
                             }
@@ -421,34 +499,127 @@ impl BeamDiscretisation {
                     }
                 }
                 LoadKind::PointForce { at, force } => {
-                    let (el, xi) = self.locate(at);
-                    let nv = self.value_rows(el, xi);
-                    for (l, m) in el.map.iter().enumerate() {
+                    let (e, xi) = self.locate(at);
+                    let nv = self.value_rows(self.geometry(e).1, xi);
+                    let map = self.local_map(e);
+                    for l in 0..map.nloc {
                         let val = nv.0[l] * force[0] + nv.1[l] * force[1];
-                        for &(g, c) in m {
+                        for &(g, c) in map.dof(l) {
                             set.linear[g] += c * val;
                         }
                     }
                 }
             }
         }
+        let nnz = set.linear.iter().filter(|v| **v != 0.0).count();
+        if nnz <= self.ndof / 8 {
+            set.sparse = Some((0..self.ndof).filter(|&g| set.linear[g] != 0.0).collect());
+        }
         set
     }
 
-    /// Element and parent coordinate of `X / L = x`.
-    fn locate(&self, x: f64) -> (&Element, f64) {
-        let ne = self.elements.len();
-        let e = ((x * ne as f64).floor() as usize).min(ne - 1);
-        let el = &self.elements[e];
-        let xi = (2.0 * (x - el.xa) / el.h - 1.0).clamp(-1.0, 1.0);
-        (el, xi)
+    /// Start `X / L` and length `h` of element `e`.
+    #[inline]
+    fn geometry(&self, e: usize) -> (f64, f64) {
+        let xa = self.nodes[e * self.order];
+        (xa, self.nodes[(e + 1) * self.order] - xa)
     }
 
-    /// Interpolation rows for `u` and `v` at parent coordinate `xi` of an element.
-    fn value_rows(&self, el: &Element, xi: f64) -> (Vec<f64>, Vec<f64>) {
-        let nloc = el.map.len();
-        let mut ru = vec![0.0; nloc];
-        let mut rv = vec![0.0; nloc];
+    /// Number of element-local dofs.
+    fn nloc(&self) -> usize {
+        (self.order + 1) * self.layout.nd
+    }
+
+    /// First unknown of element `e` if its dof map is the identity (no end node), else `None`.
+    #[inline]
+    fn plain_first(&self, e: usize) -> Option<usize> {
+        (e > 0 && e + 1 < self.ne).then(|| self.layout.first(e * self.order))
+    }
+
+    /// The dof map of element `e` (nodes `e order ..= (e + 1) order`, node-major).
+    fn local_map(&self, e: usize) -> LocalMap {
+        let mut m = LocalMap {
+            nloc: self.nloc(),
+            start: [0; MAX_LOCAL + 1],
+            entries: [(0, 0.0); MAX_ENTRIES],
+        };
+        let mut next = 0;
+        for (i, node) in (e * self.order..=(e + 1) * self.order).enumerate() {
+            for k in 0..self.layout.nd {
+                self.layout.for_each(node, k, |g, c| {
+                    m.entries[next] = (g, c);
+                    next += 1;
+                });
+                m.start[i * self.layout.nd + k + 1] = next;
+            }
+        }
+        m
+    }
+
+    /// The local dofs of element `e`.
+    #[inline]
+    fn gather(&self, e: usize, u: &[f64]) -> [f64; MAX_LOCAL] {
+        match self.plain_first(e) {
+            Some(g0) => {
+                let mut d = [0.0; MAX_LOCAL];
+                let n = self.nloc();
+                d[..n].copy_from_slice(&u[g0..g0 + n]);
+                d
+            }
+            None => self.local_map(e).gather(u),
+        }
+    }
+
+    /// `X / L` of Gauss point `g` of an element starting at `xa` of length `h`.
+    fn gauss_x(&self, xa: f64, h: f64, g: usize) -> f64 {
+        xa + (self.reference.xi[g] + 1.0) * h / 2.0
+    }
+
+    /// `B` (4 x nloc, dense rows) at Gauss point `g` of an element of length `h`: maps the
+    /// element dofs to `q` (Timoshenko `(u', v', phi, phi')`, Hermite `(u', v', u'', v'')`),
+    /// derivatives w.r.t. `X / L`. The same numbers as the assembly kernels use.
+    fn b_gauss(&self, h: f64, g: usize) -> [[f64; MAX_LOCAL]; 4] {
+        let rf = &self.reference;
+        let mut b = [[0.0; MAX_LOCAL]; 4];
+        match self.family {
+            Family::Timoshenko { order } => {
+                let ih = 1.0 / h;
+                for i in 0..=order {
+                    let d = rf.d1[g][i] * ih;
+                    b[0][3 * i] = d;
+                    b[1][3 * i + 1] = d;
+                    b[2][3 * i + 2] = rf.n[g][i];
+                    b[3][3 * i + 2] = d;
+                }
+            }
+            Family::EulerBernoulli => {
+                let (d1, d2) = rf.hermite_rows(g, h);
+                hermite_b(&mut b, &d1, &d2);
+            }
+        }
+        b
+    }
+
+    /// `q = B d` at Gauss point `g`.
+    fn q_gauss(&self, h: f64, g: usize, d: &[f64]) -> Vector4<f64> {
+        let b = self.b_gauss(h, g);
+        let n = self.nloc();
+        let row = |r: usize| b[r][..n].iter().zip(d).map(|(a, b)| a * b).sum::<f64>();
+        Vector4::new(row(0), row(1), row(2), row(3))
+    }
+
+    /// Element and parent coordinate of `X / L = x`.
+    fn locate(&self, x: f64) -> (usize, f64) {
+        let e = ((x * self.ne as f64).floor() as usize).min(self.ne - 1);
+        let (xa, h) = self.geometry(e);
+        let xi = (2.0 * (x - xa) / h - 1.0).clamp(-1.0, 1.0);
+        (e, xi)
+    }
+
+    /// Interpolation rows for `u` and `v` at parent coordinate `xi` of an element of length `h`.
+    fn value_rows(&self, h: f64, xi: f64) -> ([f64; MAX_LOCAL], [f64; MAX_LOCAL]) {
+        let mut ru = [0.0; MAX_LOCAL];
+        let mut rv = [0.0; MAX_LOCAL];
         match self.family {
             Family::Timoshenko { order } => {
                 let (n, _) = shape::lagrange(order, xi);
@@ -458,7 +629,7 @@ impl BeamDiscretisation {
                 }
             }
             Family::EulerBernoulli => {
-                let (n, _, _) = shape::hermite(el.h, xi);
+                let (n, _, _) = shape::hermite(h, xi);
                 for (k, (a, b)) in [(0, 1), (4, 5)].iter().enumerate() {
                     ru[*a] = n[2 * k];
                     ru[*b] = n[2 * k + 1];
@@ -477,15 +648,6 @@ impl BeamDiscretisation {
         }
     }
 
-    fn gather(el: &Element, u: &[f64]) -> DVector<f64> {
-        DVector::from_iterator(
-            el.map.len(),
-            el.map
-                .iter()
-                .map(|m| m.iter().map(|&(g, c)| c * u[g]).sum::<f64>()),
-        )
-    }
-
     /// Energy, residual and tangent of the law's internal energy plus the loads.
     pub fn evaluate(&self, u: &[f64], p: f64, need: Need) -> Result<Evaluation, EvalError> {
         let mut k = need.tangent.then(|| BandMatrix::zeros(self.ndof, self.kd));
@@ -495,12 +657,12 @@ impl BeamDiscretisation {
             if scale == 0.0 {
                 continue;
             }
-            for (g, f) in set.linear.iter().enumerate() {
+            set.for_each_linear(|g, f| {
                 energy -= scale * f * u[g];
                 if need.residual {
                     r[g] -= scale * f;
                 }
-            }
+            });
             for (maps, c) in &set.moments {
                 let (phi, grad, hess) = end_angle(maps, u);
                 energy -= scale * c * phi;
@@ -557,6 +719,15 @@ impl BeamDiscretisation {
         &self.fixed.linear
     }
 
+    /// The law's part of the energy, residual and tangent: for each element, the kernel of
+    /// [`crate::element`] (`w Phi`, `w B^T J^T f`, `w B^T (J^T C J + sum f_i H_i) B` per Gauss
+    /// point), then the scatter. Interior elements (identity dof map) are added straight into
+    /// the band columns; the two end elements go through their support maps,
+    /// `K += T^T k_e T`. Without `need.tangent` no Hessian work is done (the line-search
+    /// trial). No allocation besides the output residual.
+    ///
+    /// Cost: `O(ne)`; per quadratic Timoshenko element ~2 x 250 flops and 2 law evaluations
+    /// with the tangent, ~2 x 40 flops and 2 law evaluations without.
     fn assemble(
         &self,
         law: &dyn SectionLaw,
@@ -565,92 +736,137 @@ impl BeamDiscretisation {
         need: Need,
         mut k: Option<&mut BandMatrix>,
     ) -> Result<(f64, Vec<f64>), EvalError> {
-        let mut energy = 0.0;
         let mut r = if need.residual {
             vec![0.0; self.ndof]
         } else {
             Vec::new()
         };
-        // Element work on the stack: at most 5 nodes x 3 dofs (Lagrange p = 4) or 8 (Hermite).
-        let mut ge = [0.0f64; MAX_LOCAL];
-        let mut ke = [0.0f64; MAX_LOCAL * MAX_LOCAL];
-        let mut tb = [0.0f64; 4 * MAX_LOCAL];
-        for (ie, el) in self.elements.iter().enumerate() {
-            let d = Self::gather(el, u);
-            let nloc = d.len();
-            ge[..nloc].iter_mut().for_each(|v| *v = 0.0);
-            if need.tangent {
-                ke[..nloc * nloc].iter_mut().for_each(|v| *v = 0.0);
+        let tangent = need.tangent && k.is_some();
+        let energy = match self.family {
+            Family::Timoshenko { order: 1 } => self.assemble_with::<6>(
+                law,
+                u,
+                tangent,
+                &mut r,
+                k.as_deref_mut(),
+                element::timoshenko::<2>,
+            ),
+            Family::Timoshenko { order: 2 } => self.assemble_with::<9>(
+                law,
+                u,
+                tangent,
+                &mut r,
+                k.as_deref_mut(),
+                element::timoshenko::<3>,
+            ),
+            Family::Timoshenko { order: 3 } => self.assemble_with::<12>(
+                law,
+                u,
+                tangent,
+                &mut r,
+                k.as_deref_mut(),
+                element::timoshenko::<4>,
+            ),
+            Family::Timoshenko { .. } => self.assemble_with::<15>(
+                law,
+                u,
+                tangent,
+                &mut r,
+                k.as_deref_mut(),
+                element::timoshenko::<5>,
+            ),
+            Family::EulerBernoulli => {
+                self.assemble_with::<8>(law, u, tangent, &mut r, k.as_deref_mut(), element::hermite)
             }
-            for (w, x, b) in &el.points {
-                // b is 4 x nloc, column-major: b[(r, c)] = bs[4 c + r].
-                let bs = b.as_slice();
-                let mut q = Vector4::zeros();
-                for (c, dc) in d.iter().enumerate() {
-                    for rr in 0..4 {
-                        q[rr] += bs[4 * c + rr] * dc;
-                    }
+        }?;
+        Ok((energy, r))
+    }
+
+    /// The element loop of [`BeamDiscretisation::assemble`] for one kernel with `NL` local
+    /// dofs. `r` is empty when the residual is not asked.
+    #[inline(always)]
+    fn assemble_with<const NL: usize>(
+        &self,
+        law: &dyn SectionLaw,
+        u: &[f64],
+        tangent: bool,
+        r: &mut [f64],
+        mut k: Option<&mut BandMatrix>,
+        kernel: impl Fn(
+            &Reference,
+            f64,
+            f64,
+            &dyn SectionLaw,
+            &[f64],
+            bool,
+            &mut Work,
+        ) -> Result<f64, element::GaussLimit>,
+    ) -> Result<f64, EvalError> {
+        let s = self.scene.slenderness;
+        let nloc = NL;
+        debug_assert_eq!(nloc, self.nloc());
+        let residual = !r.is_empty();
+        let mut wk = Work::new();
+        let mut buf: [f64; MAX_LOCAL];
+        let mut energy = 0.0;
+        for e in 0..self.ne {
+            let (xa, h) = self.geometry(e);
+            let plain = self.plain_first(e);
+            let d = match plain {
+                Some(g0) => &u[g0..g0 + nloc],
+                None => {
+                    buf = self.local_map(e).gather(u);
+                    &buf[..nloc]
                 }
-                let sp = self.strain_point(&q);
-                law.check(&sp.strain).map_err(|limit| EvalError {
-                    element: ie,
-                    x: *x,
-                    limit,
+            };
+            energy +=
+                kernel(&self.reference, h, s, law, d, tangent, &mut wk).map_err(|(g, limit)| {
+                    EvalError {
+                        element: e,
+                        x: self.gauss_x(xa, h, g),
+                        limit,
+                    }
                 })?;
-                let (phi, f, c) = law.evaluate(&sp.strain);
-                energy += w * phi;
-                let gq = sp.jac.transpose() * nalgebra::Vector3::new(f.n, f.s, f.m);
-                if need.residual {
-                    for (cc, g) in ge[..nloc].iter_mut().enumerate() {
-                        let col = &bs[4 * cc..4 * cc + 4];
-                        *g +=
-                            w * (col[0] * gq[0] + col[1] * gq[1] + col[2] * gq[2] + col[3] * gq[3]);
-                    }
-                }
-                if need.tangent {
-                    let hq = (sp.jac.transpose() * c * sp.jac
-                        + sp.hess[0] * f.n
-                        + sp.hess[1] * f.s
-                        + sp.hess[2] * f.m)
-                        * *w;
-                    // tb = hq B (4 x nloc), then ke += B^T tb.
-                    for cc in 0..nloc {
-                        let col = &bs[4 * cc..4 * cc + 4];
-                        for rr in 0..4 {
-                            tb[4 * cc + rr] = hq[(rr, 0)] * col[0]
-                                + hq[(rr, 1)] * col[1]
-                                + hq[(rr, 2)] * col[2]
-                                + hq[(rr, 3)] * col[3];
+            match plain {
+                Some(g0) => {
+                    if residual {
+                        for (rg, ge) in r[g0..g0 + nloc].iter_mut().zip(&wk.ge) {
+                            *rg += ge;
                         }
                     }
-                    for c1 in 0..nloc {
-                        let b1 = &bs[4 * c1..4 * c1 + 4];
-                        for c2 in 0..nloc {
-                            let t2 = &tb[4 * c2..4 * c2 + 4];
-                            ke[c1 * nloc + c2] +=
-                                b1[0] * t2[0] + b1[1] * t2[1] + b1[2] * t2[2] + b1[3] * t2[3];
+                    if let Some(k) = k.as_deref_mut().filter(|_| tangent) {
+                        // Lower triangle of k_e into columns g0 + l2, rows g0 + l1 >= g0 + l2.
+                        for l2 in 0..nloc {
+                            let col = &mut k.band_column_mut(g0 + l2)[..nloc - l2];
+                            for (c, l1) in col.iter_mut().zip(l2..nloc) {
+                                *c += wk.ke[l1 * nloc + l2];
+                            }
                         }
                     }
                 }
-            }
-            if need.residual {
-                for (l, m) in el.map.iter().enumerate() {
-                    for &(g, c) in m {
-                        r[g] += c * ge[l];
-                    }
-                }
-            }
-            if let Some(k) = k.as_deref_mut() {
-                for (l1, m1) in el.map.iter().enumerate() {
-                    for (l2, m2) in el.map.iter().enumerate() {
-                        let v = ke[l1 * nloc + l2];
-                        if v == 0.0 {
-                            continue;
+                None => {
+                    let map = self.local_map(e);
+                    if residual {
+                        for l in 0..nloc {
+                            for &(g, c) in map.dof(l) {
+                                r[g] += c * wk.ge[l];
+                            }
                         }
-                        for &(g1, c1) in m1 {
-                            for &(g2, c2) in m2 {
-                                if g1 >= g2 {
-                                    k.add(g1, g2, c1 * c2 * v);
+                    }
+                    if let Some(k) = k.as_deref_mut().filter(|_| tangent) {
+                        wk.symmetrise(nloc);
+                        for l1 in 0..nloc {
+                            for l2 in 0..nloc {
+                                let v = wk.ke[l1 * nloc + l2];
+                                if v == 0.0 {
+                                    continue;
+                                }
+                                for &(g1, c1) in map.dof(l1) {
+                                    for &(g2, c2) in map.dof(l2) {
+                                        if g1 >= g2 {
+                                            k.add(g1, g2, c1 * c2 * v);
+                                        }
+                                    }
                                 }
                             }
                         }
@@ -658,14 +874,15 @@ impl BeamDiscretisation {
                 }
             }
         }
-        Ok((energy, r))
+        Ok(energy)
     }
 
     /// The fields at `X / L = x`: `(u, v, phi)` with `u = (x - X)/L`, `v = y/L`.
     pub fn field(&self, u: &[f64], x: f64) -> (f64, f64, f64) {
-        let (el, xi) = self.locate(x.clamp(0.0, 1.0));
-        let d = Self::gather(el, u);
-        let (ru, rv) = self.value_rows(el, xi);
+        let (e, xi) = self.locate(x.clamp(0.0, 1.0));
+        let h = self.geometry(e).1;
+        let d = self.gather(e, u);
+        let (ru, rv) = self.value_rows(h, xi);
         let uu: f64 = ru.iter().zip(d.iter()).map(|(a, b)| a * b).sum();
         let vv: f64 = rv.iter().zip(d.iter()).map(|(a, b)| a * b).sum();
         let phi = match self.family {
@@ -674,9 +891,11 @@ impl BeamDiscretisation {
                 n.iter().enumerate().map(|(i, ni)| ni * d[3 * i + 2]).sum()
             }
             Family::EulerBernoulli => {
-                let b = b_matrix(self.family, 1, el.h, xi, d.len());
-                let q = &b * &d;
-                q[1].atan2(1.0 + q[0])
+                let (_, d1, d2) = shape::hermite(h, xi);
+                let mut b = [[0.0; MAX_LOCAL]; 4];
+                hermite_b(&mut b, &d1, &d2);
+                let row = |r: usize| b[r].iter().zip(&d).map(|(a, b)| a * b).sum::<f64>();
+                row(1).atan2(1.0 + row(0))
             }
         };
         (uu, vv, phi)
@@ -690,10 +909,11 @@ impl BeamDiscretisation {
         if self.family != Family::EulerBernoulli {
             return true;
         }
-        self.elements.iter().all(|el| {
-            let (d0, d1) = (Self::gather(el, u_old), Self::gather(el, u_new));
-            el.points.iter().all(|(_, _, b)| {
-                let (q0, q1) = (b * &d0, b * &d1);
+        (0..self.ne).all(|e| {
+            let h = self.geometry(e).1;
+            let (d0, d1) = (self.gather(e, u_old), self.gather(e, u_new));
+            (0..self.reference.nq).all(|g| {
+                let (q0, q1) = (self.q_gauss(h, g, &d0), self.q_gauss(h, g, &d1));
                 (1.0 + q0[0]) * (1.0 + q1[0]) + q0[1] * q1[1] > 0.0
             })
         })
@@ -706,18 +926,18 @@ impl BeamDiscretisation {
     /// differences, so it keeps its relative accuracy for very slender beams.
     pub fn second_variation(&self, u: &[f64], p: f64, x: &[f64]) -> Result<f64, EvalError> {
         let mut total = 0.0;
-        for (ie, el) in self.elements.iter().enumerate() {
-            let d = Self::gather(el, u);
-            let dx = Self::gather(el, x);
-            for (w, xg, b) in &el.points {
-                let q4 = b * &d;
-                let q = Vector4::new(q4[0], q4[1], q4[2], q4[3]);
-                let dq4 = b * &dx;
-                let dq = Vector4::new(dq4[0], dq4[1], dq4[2], dq4[3]);
+        for e in 0..self.ne {
+            let (xa, h) = self.geometry(e);
+            let d = self.gather(e, u);
+            let dx = self.gather(e, x);
+            for g in 0..self.reference.nq {
+                let w = self.reference.w[g] * h / 2.0;
+                let q = self.q_gauss(h, g, &d);
+                let dq = self.q_gauss(h, g, &dx);
                 let sp = self.strain_point(&q);
                 self.law.check(&sp.strain).map_err(|limit| EvalError {
-                    element: ie,
-                    x: *xg,
+                    element: e,
+                    x: self.gauss_x(xa, h, g),
                     limit,
                 })?;
                 let f = self.law.forces(&sp.strain);
@@ -744,13 +964,13 @@ impl BeamDiscretisation {
 
     /// Strains at every Gauss point: `(X / L, strain)`.
     pub fn strains(&self, u: &[f64]) -> Vec<(f64, Strain)> {
-        let mut out = Vec::new();
-        for el in &self.elements {
-            let d = Self::gather(el, u);
-            for (_, x, b) in &el.points {
-                let q4 = b * &d;
-                let q = Vector4::new(q4[0], q4[1], q4[2], q4[3]);
-                out.push((*x, self.strain_point(&q).strain));
+        let mut out = Vec::with_capacity(self.ne * self.reference.nq);
+        for e in 0..self.ne {
+            let (xa, h) = self.geometry(e);
+            let d = self.gather(e, u);
+            for g in 0..self.reference.nq {
+                let q = self.q_gauss(h, g, &d);
+                out.push((self.gauss_x(xa, h, g), self.strain_point(&q).strain));
             }
         }
         out
@@ -777,37 +997,20 @@ impl BeamDiscretisation {
     }
 }
 
-/// `B` (4 x nloc): maps element dofs to `q` (Timoshenko `(u', v', phi, phi')`, Hermite
-/// `(u', v', u'', v'')`), derivatives w.r.t. `X / L`.
-fn b_matrix(family: Family, order: usize, h: f64, xi: f64, nloc: usize) -> DMatrix<f64> {
-    let mut b = DMatrix::zeros(4, nloc);
-    match family {
-        Family::Timoshenko { .. } => {
-            let (n, dn) = shape::lagrange(order, xi);
-            for i in 0..=order {
-                let d = dn[i] * 2.0 / h;
-                b[(0, 3 * i)] = d;
-                b[(1, 3 * i + 1)] = d;
-                b[(2, 3 * i + 2)] = n[i];
-                b[(3, 3 * i + 2)] = d;
-            }
-        }
-        Family::EulerBernoulli => {
-            let (_, d1, d2) = shape::hermite(h, xi);
-            // local order: u_a, u'_a, v_a, v'_a, u_b, u'_b, v_b, v'_b
-            for (k, &base) in [0usize, 4].iter().enumerate() {
-                b[(0, base)] = d1[2 * k];
-                b[(0, base + 1)] = d1[2 * k + 1];
-                b[(1, base + 2)] = d1[2 * k];
-                b[(1, base + 3)] = d1[2 * k + 1];
-                b[(2, base)] = d2[2 * k];
-                b[(2, base + 1)] = d2[2 * k + 1];
-                b[(3, base + 2)] = d2[2 * k];
-                b[(3, base + 3)] = d2[2 * k + 1];
-            }
-        }
+/// Fills the Hermite `B` rows (`q = (u', v', u'', v'')`) from the first and second
+/// derivatives of the basis `[w_a, w'_a, w_b, w'_b]`; local order
+/// `u_a, u'_a, v_a, v'_a, u_b, u'_b, v_b, v'_b`.
+fn hermite_b(b: &mut [[f64; MAX_LOCAL]; 4], d1: &[f64; 4], d2: &[f64; 4]) {
+    for (k, &base) in [0usize, 4].iter().enumerate() {
+        b[0][base] = d1[2 * k];
+        b[0][base + 1] = d1[2 * k + 1];
+        b[1][base + 2] = d1[2 * k];
+        b[1][base + 3] = d1[2 * k + 1];
+        b[2][base] = d2[2 * k];
+        b[2][base + 1] = d2[2 * k + 1];
+        b[3][base + 2] = d2[2 * k];
+        b[3][base + 3] = d2[2 * k + 1];
     }
-    b
 }
 
 /// `phi = atan2(v', 1 + u')` at a Hermite node, with its gradient and Hessian w.r.t. `(u', v')`.

@@ -18,6 +18,7 @@
 
 pub mod band;
 pub mod discretisation;
+mod element;
 pub mod fdcheck;
 pub mod kinematics;
 pub mod linearisation;

@@ -1,7 +1,7 @@
 //! Unit tests of the discrete problem: finite-difference consistency, uniaxial tension and
 //! pure bending against closed forms, support mechanisms.
 
-use crate::discretisation::Discretisation;
+use crate::discretisation::{Discretisation, Need};
 use crate::fdcheck;
 use crate::newton::{solve, NewtonOptions, Stats};
 use crate::scene::*;
@@ -69,7 +69,7 @@ fn residual_tangent_and_load_derivative_match_finite_differences() {
         LawKind::LinearUnshearable,
         LawKind::TimoshenkoExact,
     ] {
-        for order in [1, 2, 3] {
+        for order in [1, 2, 3, 4] {
             for (l, r) in [
                 (Support::Clamped, Support::Free),
                 (
@@ -86,6 +86,57 @@ fn residual_tangent_and_load_derivative_match_finite_differences() {
                 assert!(rep.tangent < 1e-6, "{law} p={order}: tangent {rep:?}");
                 assert!(rep.load < 1e-6, "{law} p={order}: load {rep:?}");
             }
+        }
+    }
+}
+
+#[test]
+fn plain_and_mapped_elements_and_the_residual_only_path_agree() {
+    // Five elements: the three interior ones go through the direct band scatter, the end
+    // ones through their support maps. (a) The tangent matches central differences of the
+    // residual and the residual those of the energy (fdcheck, h = 1e-6, tolerance 1e-6
+    // relative to the largest entry, as above) for Lagrange 1..4 and Hermite; (b) the
+    // residual-only evaluation gives the same energy and residual bit for bit.
+    for law in [
+        LawKind::Timoshenko,
+        LawKind::EulerBernoulli,
+        LawKind::Consistent,
+    ] {
+        for order in 1..=4 {
+            let (l, r) = (Support::Pinned, Support::ROLLER_X);
+            let d = Discretisation::new(&scene(law, l, r, all_loads(), 5, order)).unwrap();
+            // Small enough for the consistent law's shear-stiffness limit at degree 4.
+            let u = wavy(d.ndof(), 0.003);
+            let rep = fdcheck::check(&d, &u, 0.7, 1e-6).unwrap();
+            assert!(rep.residual < 1e-6, "{law} p={order}: residual {rep:?}");
+            assert!(rep.tangent < 1e-6, "{law} p={order}: tangent {rep:?}");
+            let full = d
+                .evaluate(
+                    &u,
+                    0.7,
+                    Need {
+                        residual: true,
+                        tangent: true,
+                    },
+                )
+                .unwrap();
+            let trial = d
+                .evaluate(
+                    &u,
+                    0.7,
+                    Need {
+                        residual: true,
+                        tangent: false,
+                    },
+                )
+                .unwrap();
+            assert!(trial.tangent.is_none());
+            assert_eq!(
+                trial.energy.to_bits(),
+                full.energy.to_bits(),
+                "{law} p={order}"
+            );
+            assert_eq!(trial.residual, full.residual, "{law} p={order}");
         }
     }
 }
