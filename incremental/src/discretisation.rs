@@ -776,7 +776,7 @@ impl BeamDiscretisation {
                 element::timoshenko::<5>,
             ),
             Family::EulerBernoulli => {
-                self.assemble_with::<8>(law, u, tangent, &mut r, k.as_deref_mut(), element::hermite)
+                self.assemble_with::<8>(law, u, tangent, &mut r, k, element::hermite)
             }
         }?;
         Ok((energy, r))

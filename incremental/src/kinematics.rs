@@ -131,15 +131,22 @@ impl TimoshenkoPoint {
 
     /// `H` of [`TimoshenkoPoint::hessian_lower`] as a full symmetric matrix.
     pub fn hessian(&self, f: &Forces, c: &Matrix3<f64>) -> [[f64; 4]; 4] {
-        let l = self.hessian_lower(f, c);
+        const PACKED: [(usize, usize); 10] = [
+            (0, 0),
+            (1, 0),
+            (1, 1),
+            (2, 0),
+            (2, 1),
+            (2, 2),
+            (3, 0),
+            (3, 1),
+            (3, 2),
+            (3, 3),
+        ];
         let mut h = [[0.0; 4]; 4];
-        let mut k = 0;
-        for i in 0..4 {
-            for j in 0..=i {
-                h[i][j] = l[k];
-                h[j][i] = l[k];
-                k += 1;
-            }
+        for (&(i, j), v) in PACKED.iter().zip(self.hessian_lower(f, c)) {
+            h[i][j] = v;
+            h[j][i] = v;
         }
         h
     }
