@@ -258,3 +258,44 @@ fn cantilever_critical_against_the_strip() {
         assert!(c.outcome.contains("NOT met"));
     }
 }
+
+/// The platen column's critical load (`platen` at both ends; reference: the slab's closed form,
+/// exact for the strip between platens) where no beam law meets the model share: at L/H = 5,
+/// T = 1e-3 every law's load is more than T/2 off the slab (checked here with the laws' closed
+/// forms: the beam laws' platen column buckles at the pinned load), so the strip is the answer,
+/// within T of the slab (before, the chooser reported the tolerance NOT met).
+#[test]
+fn platen_critical_falls_back_to_the_strip() {
+    let (s, t) = (5.0, 1e-3);
+    let slab = slab_critical(Support::Pinned, s, 1).unwrap().load;
+    assert!(CANDIDATE_LAWS.into_iter().all(|l| {
+        (closed_form(l, Support::Pinned, s, 1).unwrap().load / slab - 1.0).abs() > 0.5 * t
+    }));
+    let table: toml::Table = toml::from_str(
+        r#"
+        [beam]
+        law = "timoshenko"
+        slenderness = 5.0
+        [supports]
+        left = "platen"
+        right = "platen"
+        [[load]]
+        kind = "end-force"
+        at = "right"
+        direction = [-1.0, 0.0]
+        [analysis]
+        kind = "critical"
+        "#,
+    )
+    .unwrap();
+    let c = choose(&table, t, &ChooseOptions::default()).unwrap();
+    eprintln!("{}", c.line());
+    assert!(c.met, "{}", c.outcome);
+    assert_eq!(c.law, "plane-strain");
+    let RunResult::Critical(r) = &c.result else {
+        panic!("not critical")
+    };
+    let e = (r.points[0].load / slab - 1.0).abs();
+    assert!(e <= 0.5 * t, "{e:e}");
+    assert!((e - c.discretisation_error).abs() < 1e-12);
+}

@@ -111,3 +111,60 @@ fn pinned_post_buckling_l_h_10() {
         check(&text, t);
     }
 }
+
+/// A column between platens post-buckled to a sway `|v(L)|` (`max_end_deflection`): its end
+/// rotations are held at 0, so the chooser's parameter is the sway. Before it was, no variant
+/// of this scene had comparable quantities and the chooser failed ("the reference could not be
+/// computed").
+fn platen_post_buckling(s: f64, sway: f64) -> String {
+    format!(
+        r#"
+        [beam]
+        law = "timoshenko"
+        slenderness = {s:?}
+        [supports]
+        left = "platen"
+        right = "platen"
+        [[load]]
+        kind = "end-force"
+        at = "right"
+        direction = [-1.0, 0.0]
+        [analysis]
+        kind = "post-buckling"
+        max_end_deflection = {sway:?}
+        max_step = 0.1
+        "#
+    )
+}
+
+#[test]
+fn platen_post_buckling_by_sway() {
+    let text = platen_post_buckling(10.0, 0.3);
+    // The bound is hit exactly.
+    let end = last(&text, Some(("linear", 8, 2)));
+    assert!((end.tip_y.abs() - 0.3).abs() < 1e-9, "{}", end.tip_y);
+    assert_eq!(end.tip_rotation, 0.0);
+    let table: toml::Table = toml::from_str(&text).unwrap();
+    let opts = ChooseOptions {
+        strip: false,
+        max_elements: 64,
+        ..ChooseOptions::default()
+    };
+    let t = 1e-2;
+    let c = choose(&table, t, &opts).unwrap();
+    eprintln!("{}", c.line());
+    assert!(c.met, "{}", c.outcome);
+    let RunResult::Path(p) = &c.result else {
+        panic!("not a path")
+    };
+    let got = p.records.last().unwrap();
+    let fine = last(&text, Some(("timoshenko-exact", 128, 4)));
+    for (name, a, b) in [
+        ("load", got.load, fine.load),
+        ("tip_x", got.tip_x, fine.tip_x),
+        ("mid_deflection", got.mid_deflection, fine.mid_deflection),
+    ] {
+        let e = (a.abs() - b.abs()).abs() / b.abs();
+        assert!(e <= t, "{name}: {a} vs {b}: {e:e} > T = {t:e}");
+    }
+}

@@ -29,7 +29,12 @@
 //!   skipped); the worst quantity;
 //! - post-buckling: the same with the parameter `|tip_rotation|` (monotone along the branch,
 //!   the monitor of `max_end_rotation`) and the quantities `load, tip_x, tip_y, mid_deflection,
-//!   end_shortening` in absolute value (the branch's sign can differ between meshes).
+//!   end_shortening` in absolute value (the branch's sign can differ between meshes); with
+//!   `max_end_deflection` (a column between platens, whose end rotations are held at 0) the
+//!   parameter is its monitor `|tip_y|` (the sway) and the quantities `load, tip_x,
+//!   tip_rotation, mid_deflection, end_shortening`. Paths are compared over the same parameter
+//!   range, so a post-buckling scene is choosable only with the bound on its parameter (the
+//!   rotation or the deflection bound, reached exactly by the continuation).
 //!
 //! # Discretisation error (a posteriori)
 //!
@@ -66,7 +71,10 @@
 //!
 //! Where no beam law qualifies and the strip is the reference, the strip is the answer (model
 //! error 0: it is the exact problem) at its cheapest level whose error estimate is within
-//! `T/2`; if even its finest level is not, the tolerance is reported as not met.
+//! `T/2`; if even its finest level is not, the tolerance is reported as not met. On the platen
+//! column's critical load (reference: the closed form, which is exact for the strip) the strip
+//! is likewise the answer where no beam law qualifies, at its cheapest level (`2s x 2`, `4s x 4`,
+//! `8s x 8`) within `T/2` of the closed form (its discretisation error, known exactly there).
 //!
 //! If no candidate meets both halves, the outcome says so and the result of the richest law at
 //! the finest resolution is returned with its estimates; the tolerance is then reported as not
@@ -208,7 +216,10 @@ enum Quantities {
 enum Kind {
     Critical,
     Path,
+    /// Post-buckling, parameter `|tip_rotation|`.
     PostBuckling,
+    /// Post-buckling with `max_end_deflection`: parameter `|tip_y|`.
+    PostBucklingSway,
 }
 
 fn quantities(r: &RunResult, kind: Kind) -> Option<Quantities> {
@@ -223,7 +234,22 @@ fn quantities(r: &RunResult, kind: Kind) -> Option<Quantities> {
         }
         RunResult::Path(p) => {
             let recs: &[TraceRecord] = &p.records;
-            let (param, values): (Vec<f64>, Vec<Vec<f64>>) = if kind == Kind::PostBuckling {
+            let (param, values): (Vec<f64>, Vec<Vec<f64>>) = if kind == Kind::PostBucklingSway {
+                recs.iter()
+                    .map(|r| {
+                        (
+                            r.tip_y.abs(),
+                            vec![
+                                r.load.abs(),
+                                r.tip_x.abs(),
+                                r.tip_rotation.abs(),
+                                r.mid_deflection.abs(),
+                                r.end_shortening.abs(),
+                            ],
+                        )
+                    })
+                    .unzip()
+            } else if kind == Kind::PostBuckling {
                 recs.iter()
                     .map(|r| {
                         (
@@ -582,6 +608,10 @@ pub fn choose(
     let kind = match &plan.analysis {
         crate::scene_file::AnalysisPlan::Critical { .. } => Kind::Critical,
         crate::scene_file::AnalysisPlan::Path { .. } => Kind::Path,
+        crate::scene_file::AnalysisPlan::PostBuckling {
+            max_end_deflection: Some(_),
+            ..
+        } => Kind::PostBucklingSway,
         crate::scene_file::AnalysisPlan::PostBuckling { .. } => Kind::PostBuckling,
     };
     let analytic = matches!(
@@ -910,6 +940,57 @@ pub fn choose(
         }
     }
 
+    // The platen column's critical load with no beam law meeting T: the strip (which the
+    // closed form is exact for) is the answer, at its cheapest level within T/2 of the closed
+    // form (its discretisation error, known exactly here; model error 0).
+    let mut platen_strip_note = String::new();
+    if best.is_none() && opts.strip && matches!(exact_scale, Some((_, ExactCase::Platen))) {
+        let mut tried: Vec<String> = Vec::new();
+        for &(nx, ny) in &strip_levels {
+            let smp = match runner.strip(nx, ny) {
+                Ok(smp) => smp,
+                Err(e) => {
+                    tried.push(format!("{nx}x{ny} failed: {e}"));
+                    break;
+                }
+            };
+            let unverified = match &smp.result {
+                RunResult::Critical(c) => c.outcome != "ok",
+                RunResult::Path(_) => true,
+            };
+            let e = distance(&smp.q, &ref_q);
+            if unverified {
+                tried.push(format!("{nx}x{ny} not verified"));
+                break;
+            }
+            if e <= half {
+                return Ok(Choice {
+                    tolerance,
+                    met: true,
+                    law: "plane-strain",
+                    elements: Some(nx),
+                    order: Some(2),
+                    thickness_elements: Some(ny),
+                    unknowns: smp.unknowns,
+                    model_error: 0.0,
+                    discretisation_error: e,
+                    reference,
+                    rule: RULE,
+                    outcome: "ok: no beam law meets T, the strip does".into(),
+                    result: smp.result,
+                    scene: runner.strip_variant(nx, ny),
+                    law_errors,
+                    runs: runner.runs,
+                    seconds: start.elapsed().as_secs_f64(),
+                });
+            }
+            tried.push(format!("{nx}x{ny} {e:.1e} off"));
+        }
+        platen_strip_note = format!(
+            "; nor does the plane-strain strip within T/2 ({})",
+            tried.join(", ")
+        );
+    }
     if best.is_none() {
         if let Some((_, _, errs)) = &strip_ref {
             // Nothing cheaper than the strip meets T: the strip is the answer (model error 0
@@ -973,7 +1054,7 @@ pub fn choose(
                 d,
                 false,
                 format!(
-                    "tolerance {tolerance:e} NOT met: no law of {} at elements {}..={} (checked up to {}) and orders {:?} meets T/2 = {half:e} for both model and discretisation error; shown: the law with the smallest model error, at its most accurate level",
+                    "tolerance {tolerance:e} NOT met: no law of {} at elements {}..={} (checked up to {}) and orders {:?} meets T/2 = {half:e} for both model and discretisation error{platen_strip_note}; shown: the law with the smallest model error, at its most accurate level",
                     laws.iter().map(|l| l.name()).collect::<Vec<_>>().join(", "),
                     ladder[0],
                     ladder[ladder.len().saturating_sub(3)],

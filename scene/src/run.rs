@@ -548,6 +548,7 @@ impl Plan {
         max_load: Option<f64>,
         max_points: usize,
         max_end_rotation: Option<f64>,
+        max_end_deflection: Option<f64>,
     ) -> ContinuationOptions {
         ContinuationOptions {
             max_points,
@@ -557,10 +558,17 @@ impl Plan {
             } else {
                 f64::NEG_INFINITY
             },
-            monitor: max_end_rotation.map(|bound| MonitorBound {
-                quantity: Quantity::Rotation { at: 0.0 },
-                bound,
-            }),
+            monitor: match (max_end_rotation, max_end_deflection) {
+                (Some(bound), _) => Some(MonitorBound {
+                    quantity: Quantity::Rotation { at: 0.0 },
+                    bound,
+                }),
+                (None, Some(bound)) => Some(MonitorBound {
+                    quantity: Quantity::Deflection { at: 1.0 },
+                    bound,
+                }),
+                (None, None) => None,
+            },
             ..self.step_bounds()
         }
     }
@@ -596,9 +604,14 @@ impl Plan {
                 max_load,
                 max_points,
                 max_end_rotation,
+                max_end_deflection,
             } => {
-                let opts =
-                    self.continuation_options(Some(*max_load), *max_points, *max_end_rotation);
+                let opts = self.continuation_options(
+                    Some(*max_load),
+                    *max_points,
+                    *max_end_rotation,
+                    *max_end_deflection,
+                );
                 let c = Continuation::new(&d, &vec![0.0; d.ndof()], 0.0, opts)
                     .map_err(|e| RunError::Runtime(e.to_string()))?;
                 (c.run_with(&mut observer), "path", None)
@@ -609,6 +622,7 @@ impl Plan {
                 max_load,
                 max_points,
                 max_end_rotation,
+                max_end_deflection,
             } => {
                 let crit = fundamental_critical_state(&d, *mode as usize).map_err(|e| match e {
                     SwitchError::NotFound { .. } => RunError::Input(SceneFileError::Invalid {
@@ -626,7 +640,12 @@ impl Plan {
                     }
                 }
                 // The post-buckling load of a softening column falls: bound it below at 0.
-                let mut opts = self.continuation_options(*max_load, *max_points, *max_end_rotation);
+                let mut opts = self.continuation_options(
+                    *max_load,
+                    *max_points,
+                    *max_end_rotation,
+                    *max_end_deflection,
+                );
                 opts.p_min = 0.0;
                 let c = switch_from_critical(&d, &crit, *sign, opts)
                     .map_err(|e| RunError::Runtime(e.to_string()))?;

@@ -265,6 +265,11 @@ pub struct AnalysisSpec {
     /// Path / post-buckling: stop where `|phi(0)|` reaches this end rotation (rad).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_end_rotation: Option<f64>,
+    /// Path / post-buckling: stop where `|v(L)|` (the tip's transverse displacement `tip_y`,
+    /// in `L`; the sway of a column between platens) reaches this bound. Not with
+    /// `max_end_rotation` (one monitored quantity per path).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_end_deflection: Option<f64>,
     /// Post-buckling: the branch direction, `+1` (default) or `-1`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub branch: Option<i64>,
@@ -369,6 +374,7 @@ fn schema(path: &str) -> Option<&'static [&'static str]> {
             "mode",
             "count",
             "max_end_rotation",
+            "max_end_deflection",
             "branch",
             "max_step",
             "tolerance",
@@ -646,6 +652,8 @@ pub enum AnalysisPlan {
         max_points: usize,
         /// Optional end-rotation bound (rad).
         max_end_rotation: Option<f64>,
+        /// Optional bound on `|v(L)|` (in `L`).
+        max_end_deflection: Option<f64>,
     },
     /// Post-buckling path of mode `mode` from the critical state.
     PostBuckling {
@@ -659,6 +667,8 @@ pub enum AnalysisPlan {
         max_points: usize,
         /// Optional end-rotation bound (rad).
         max_end_rotation: Option<f64>,
+        /// Optional bound on `|v(L)|` (in `L`).
+        max_end_deflection: Option<f64>,
     },
 }
 
@@ -1173,6 +1183,17 @@ impl SceneFile {
             .max_end_rotation
             .map(|r| positive("analysis.max_end_rotation", r))
             .transpose()?;
+        let max_end_deflection = a
+            .max_end_deflection
+            .map(|r| positive("analysis.max_end_deflection", r))
+            .transpose()?;
+        if max_end_rotation.is_some() && max_end_deflection.is_some() {
+            return Err(invalid(
+                "analysis.max_end_deflection",
+                "given",
+                "give max_end_rotation or max_end_deflection, not both (one monitored quantity per path)",
+            ));
+        }
         let max_step = match a.max_step {
             None => None,
             Some(v) if v.is_finite() && (1e-6..=1e3).contains(&v) => Some(v),
@@ -1209,6 +1230,11 @@ impl SceneFile {
                 only(
                     "max_end_rotation",
                     a.max_end_rotation.is_some(),
+                    "path or post-buckling",
+                )?;
+                only(
+                    "max_end_deflection",
+                    a.max_end_deflection.is_some(),
                     "path or post-buckling",
                 )?;
                 only("branch", a.branch.is_some(), "post-buckling")?;
@@ -1251,6 +1277,7 @@ impl SceneFile {
                         max_load,
                         max_points,
                         max_end_rotation,
+                        max_end_deflection,
                     }
                 } else {
                     let sign = match a.branch.unwrap_or(1) {
@@ -1264,6 +1291,7 @@ impl SceneFile {
                         max_load,
                         max_points,
                         max_end_rotation,
+                        max_end_deflection,
                     }
                 }
             }

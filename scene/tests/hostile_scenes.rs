@@ -71,6 +71,7 @@ const KEYS: &[&str] = &[
     "analysis.mode",
     "analysis.count",
     "analysis.max_end_rotation",
+    "analysis.max_end_deflection",
     "analysis.branch",
     "analysis.max_step",
     "analysis.tolerance",
