@@ -61,6 +61,20 @@ fn check(text: &str, t: f64) {
     let RunResult::Path(p) = &c.result else {
         panic!("not a path")
     };
+    // A scene without `analysis.max_step`: the chosen trace is reported with the default
+    // smooth steps (at most `SMOOTH_ROTATION_STEP`, plus the quarter a step may exceed it by),
+    // although the chooser's own runs take the library's steps.
+    let written: toml::Table = toml::from_str(text).unwrap();
+    if written["analysis"].get("max_step").is_none() {
+        let largest = p
+            .records
+            .windows(2)
+            .map(|w| (w[1].tip_rotation - w[0].tip_rotation).abs())
+            .fold(0.0f64, f64::max);
+        let bound = 1.25 * softbeam_cli::run::SMOOTH_ROTATION_STEP;
+        assert!(largest <= bound, "largest rotation step {largest}");
+        assert!(c.scene["analysis"].get("max_step").is_none());
+    }
     let got = p.records.last().unwrap();
     let fine = last(text, Some(("timoshenko-exact", 128, 4)));
     for (name, a, b) in [
