@@ -2,6 +2,9 @@
 //! column's post-buckling path (paper's Timoshenko law, L/H = 20, quadratic elements), from the
 //! critical state onto mode 1, 10 PALC steps per run, N = 50, 200, 1000, 5000 elements.
 //!
+//! Group `pinned_column_trace`: issue 13's case, L/H = 10, the library's default step bounds
+//! (`ds0 = 0.05`, `ds_max = 1`), the first 50 steps from the critical state, N = 200 and 5000.
+//!
 //! `cargo bench -p softbeam-bifurcation --bench continuation -- --warm-up-time 1 --measurement-time 3`
 //! Criterion's throughput line is in points per second ("elem/s"); the Newton iterations per
 //! point are printed once per N before measuring.
@@ -60,5 +63,47 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+const TRACE_STEPS: usize = 50;
+
+fn trace(c: &mut Criterion) {
+    let mut g = c.benchmark_group("pinned_column_trace");
+    g.sample_size(10);
+    for n in [200usize, 5000] {
+        let scene = Scene::column(
+            LawKind::Timoshenko,
+            10.0,
+            ColumnSupports::Pinned,
+            Resolution {
+                elements: n,
+                order: 2,
+            },
+        );
+        let disc = Discretisation::new(&scene).expect("valid scene");
+        let crit = fundamental_critical_state(&disc, 1).expect("critical state");
+        let opts = ContinuationOptions {
+            max_points: TRACE_STEPS + 1,
+            ..Default::default()
+        };
+        let run = || {
+            switch_from_critical(&disc, &crit, 1.0, opts.clone())
+                .expect("switch")
+                .run()
+        };
+        let br = run();
+        let its: usize = br.points.iter().skip(1).map(|p| p.newton_iterations).sum();
+        println!(
+            "trace N = {n}: {} points, {:.2} Newton iterations per point, {} factorisations",
+            br.points.len() - 1,
+            its as f64 / (br.points.len() - 1) as f64,
+            br.stats.factorisations
+        );
+        g.throughput(Throughput::Elements(TRACE_STEPS as u64));
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| black_box(run()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, trace);
 criterion_main!(benches);
