@@ -141,32 +141,44 @@ impl BandMatrix {
     }
 
     /// Factors `K = L D L^T` (no pivoting), right-looking by columns:
-    /// `D_j = K_jj^{(j)}`, `L_ij = K_ij^{(j)} / D_j`, `K_ik^{(j+1)} = K_ik^{(j)} - L_ij D_j L_kj`
-    /// for `j < i, k <= j + kd` (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 4.1.2
+    /// `D_j = K_jj^{(j)}`, `L_ij = K_ij^{(j)} / D_j`, `K_ik^{(j+1)} = K_ik^{(j)} - K_ij^{(j)} L_kj`
+    /// for `j < k <= i <= j + kd` (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 4.1.2
     /// restricted to the band, Sec. 4.3).
     ///
     /// Cost: `n kd (kd + 1) / 2 ~ n kd^2 / 2` multiply-adds and `n kd` divisions; memory
-    /// `n (kd + 1)` numbers (the factor overwrites a copy of the band). Interior columns of
-    /// the common half-bandwidths (5, 7, 8, 11) run a kernel with the bandwidth fixed at
-    /// compile time (unrolled, bounds checks hoisted); every entry sees the same operations in
-    /// the same order as in the generic loop, so the factor is bit-for-bit the same.
+    /// `n (kd + 1)` numbers (the factor overwrites a copy of the band). The pivots form a
+    /// dependency chain of one division and one multiply-add per column, so for small `kd`
+    /// the time is `~ n (t_div + t_fma)` latency rather than the multiply-add count.
+    ///
+    /// Kernels: the half-bandwidths of the beam elements (5, 7, 8, 11, 14) run a kernel with
+    /// `kd` fixed at compile time that keeps the next pivot column in registers (the chain
+    /// never goes through memory); other `kd` (the strip) run the generic column loop. On
+    /// x86-64 CPUs with AVX2 and FMA (detected at run time, `pulp::x86::V3`) the kernels are
+    /// compiled for that instruction set and every `K_ik -= K_ij L_kj` is one fused
+    /// multiply-add (one rounding); elsewhere it is a multiply and a subtraction, and the
+    /// factor is bit-for-bit the one of the plain column loop. Both orders apply the updates
+    /// of each entry in increasing `j`; the two factors differ by round-off.
     pub fn ldlt(&self) -> Result<BandLdlt, BandError> {
+        dispatch(LdltOp(self))
+    }
+
+    /// [`Self::ldlt`] with the multiply-add `M`.
+    fn ldlt_with<M: Madd>(&self) -> Result<BandLdlt, BandError> {
         let n = self.n;
         let kd = self.kd;
         let mut l = self.data.clone();
         let colmax = self.row_col_max_abs();
         let mut max_ratio = 0.0f64;
-        // Columns j with j + kd <= n - 1 have a full-length sub-diagonal part.
-        let interior = n.saturating_sub(kd);
         let done = match kd {
-            5 => factor_fixed::<5>(&mut l, &colmax, interior, n, &mut max_ratio)?,
-            7 => factor_fixed::<7>(&mut l, &colmax, interior, n, &mut max_ratio)?,
-            8 => factor_fixed::<8>(&mut l, &colmax, interior, n, &mut max_ratio)?,
-            11 => factor_fixed::<11>(&mut l, &colmax, interior, n, &mut max_ratio)?,
+            5 => factor_fixed::<5, M>(&mut l, &colmax, n, &mut max_ratio)?,
+            7 => factor_fixed::<7, M>(&mut l, &colmax, n, &mut max_ratio)?,
+            8 => factor_fixed::<8, M>(&mut l, &colmax, n, &mut max_ratio)?,
+            11 => factor_fixed::<11, M>(&mut l, &colmax, n, &mut max_ratio)?,
+            14 => factor_fixed::<14, M>(&mut l, &colmax, n, &mut max_ratio)?,
             _ => 0,
         };
         for j in done..n {
-            factor_column(&mut l, &colmax, j, kd, n, &mut max_ratio)?;
+            factor_column::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio)?;
         }
         Ok(BandLdlt {
             n,
@@ -177,28 +189,133 @@ impl BandMatrix {
     }
 
     /// `max_i |K_ij|` over row/column `j` of the band (diagonal included), for every `j`:
-    /// the numerator of [`BandLdlt::pivot_growth`]. One pass, `O(n kd)`.
+    /// the numerator of [`BandLdlt::pivot_growth`]. One pass over the columns, `O(n kd)`:
+    /// column `j` raises `m[j..=j+kd]` (its rows, the row parts of later `j`) and `m[j]`.
+    #[inline(always)]
     fn row_col_max_abs(&self) -> Vec<f64> {
-        let (n, w) = (self.n, self.kd + 1);
-        let mut m = vec![0.0f64; n];
-        for (j, col) in self.data.chunks_exact(w).enumerate() {
-            let len = w.min(n - j);
-            for (d, v) in col[..len].iter().enumerate() {
-                let a = v.abs();
-                m[j] = m[j].max(a);
-                if d > 0 {
-                    m[j + d] = m[j + d].max(a);
+        match self.kd + 1 {
+            6 => self.row_col_max_abs_w::<6>(),
+            8 => self.row_col_max_abs_w::<8>(),
+            9 => self.row_col_max_abs_w::<9>(),
+            12 => self.row_col_max_abs_w::<12>(),
+            15 => self.row_col_max_abs_w::<15>(),
+            w => {
+                let n = self.n;
+                // Padded by w so every window is whole (the band's entries past row n - 1 are
+                // never added to, so zero).
+                let mut m = vec![0.0f64; n + w];
+                for (j, col) in self.data.chunks_exact(w).enumerate() {
+                    let mut cmax = 0.0f64;
+                    for (mi, v) in m[j..j + w].iter_mut().zip(col) {
+                        let a = v.abs();
+                        cmax = cmax.max(a);
+                        *mi = mi.max(a);
+                    }
+                    m[j] = m[j].max(cmax);
                 }
+                m.truncate(n);
+                m
             }
         }
+    }
+
+    /// [`Self::row_col_max_abs`] with the band width `W = kd + 1` fixed at compile time.
+    #[inline(always)]
+    fn row_col_max_abs_w<const W: usize>(&self) -> Vec<f64> {
+        let n = self.n;
+        let mut m = vec![0.0f64; n + W];
+        for (j, col) in self.data.chunks_exact(W).enumerate() {
+            let mut a = [0.0f64; W];
+            for (ai, v) in a.iter_mut().zip(col) {
+                *ai = v.abs();
+            }
+            let mw = &mut m[j..j + W];
+            for (mi, ai) in mw.iter_mut().zip(&a) {
+                *mi = mi.max(*ai);
+            }
+            let cmax = a.iter().fold(0.0f64, |x, y| x.max(*y));
+            m[j] = m[j].max(cmax);
+        }
+        m.truncate(n);
         m
     }
 }
 
-/// One column `j` of the factorisation (any bandwidth; also the last `kd` columns, whose
-/// sub-diagonal part is shorter).
-#[inline]
-fn factor_column(
+/// The multiply-add of the kernels, `c - a b`: fused (one rounding, where the CPU has FMA)
+/// or a multiply and a subtraction (two roundings).
+trait Madd {
+    fn nmadd(c: f64, a: f64, b: f64) -> f64;
+}
+
+/// `c - a b` as one fused multiply-add. Only fast inside [`dispatch`]'s AVX2 + FMA branch
+/// (elsewhere `mul_add` may be a library call).
+struct Fused;
+
+impl Madd for Fused {
+    #[inline(always)]
+    fn nmadd(c: f64, a: f64, b: f64) -> f64 {
+        (-a).mul_add(b, c)
+    }
+}
+
+/// `c - a b` as a multiply and a subtraction (any CPU).
+struct Separate;
+
+impl Madd for Separate {
+    #[inline(always)]
+    fn nmadd(c: f64, a: f64, b: f64) -> f64 {
+        c - a * b
+    }
+}
+
+/// A kernel call, generic over the multiply-add.
+trait KernelOp {
+    type Output;
+    fn run<M: Madd>(self) -> Self::Output;
+}
+
+/// Runs `op` compiled for AVX2 + FMA with [`Fused`] when the CPU has them (x86-64-v3,
+/// detected at run time by `pulp`), otherwise portably with [`Separate`].
+#[inline(always)]
+fn dispatch<Op: KernelOp>(op: Op) -> Op::Output {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return simd.vectorize(
+            #[inline(always)]
+            move || op.run::<Fused>(),
+        );
+    }
+    op.run::<Separate>()
+}
+
+struct LdltOp<'a>(&'a BandMatrix);
+
+impl KernelOp for LdltOp<'_> {
+    type Output = Result<BandLdlt, BandError>;
+    #[inline(always)]
+    fn run<M: Madd>(self) -> Self::Output {
+        self.0.ldlt_with::<M>()
+    }
+}
+
+struct SolveOp<'a, const R: usize> {
+    f: &'a BandLdlt,
+    x: &'a mut [[f64; R]],
+}
+
+impl<const R: usize> KernelOp for SolveOp<'_, R> {
+    type Output = ();
+    #[inline(always)]
+    fn run<M: Madd>(self) {
+        self.f.solve_with::<R, M>(self.x)
+    }
+}
+
+/// One column `j` of the factorisation (any bandwidth; also the last columns of the fixed
+/// kernels, whose sub-diagonal part is shorter): the updates of the trailing band are
+/// contiguous axpys of length `m + 1 - d`.
+#[inline(always)]
+fn factor_column<M: Madd>(
     l: &mut [f64],
     colmax: &[f64],
     j: usize,
@@ -218,7 +335,7 @@ fn factor_column(
     }
     let m = kd.min(n - 1 - j);
     // Column j below the diagonal holds D_j * L_ij; convert to L_ij and update the trailing
-    // band: K_ik -= L_ij D_j L_kj.
+    // band: K_ik -= (D_j L_ij) L_kj.
     let mut col = [0.0f64; 64];
     let mut heap = Vec::new();
     let c: &mut [f64] = if m <= 64 {
@@ -234,28 +351,39 @@ fn factor_column(
         let ibase = (j + d) * w;
         // update column i = j + d, rows i..=j+m: K[r, i] -= c_r * L_ij
         for (x, cr) in l[ibase..ibase + m + 1 - d].iter_mut().zip(&c[d - 1..]) {
-            *x -= cr * lij;
+            *x = M::nmadd(*x, *cr, lij);
         }
     }
     *max_ratio = max_ratio.max(colmax[j] / dj.abs());
     Ok(())
 }
 
-/// Columns `0..cols` of the factorisation with the half-bandwidth `KD` fixed at compile time
-/// (every column must have a full sub-diagonal part: `cols + KD <= n`). Returns `cols`.
-fn factor_fixed<const KD: usize>(
+/// Columns `0..n - KD - 1` of the factorisation with the half-bandwidth `KD` fixed at
+/// compile time (returns that count; the caller finishes the last `KD + 1` columns with
+/// [`factor_column`]). Column `j + 1`, the next pivot column, is updated into registers and
+/// never stored before it is factored, so the pivot chain `D_j -> L_{j+1,j} -> D_{j+1}` is a
+/// division and a multiply-add; the other `KD - 1` columns are updated in memory. Each entry
+/// receives the same operations in the same order as in [`factor_column`].
+#[inline(always)]
+fn factor_fixed<const KD: usize, M: Madd>(
     l: &mut [f64],
     colmax: &[f64],
-    cols: usize,
     n: usize,
     max_ratio: &mut f64,
 ) -> Result<usize, BandError> {
     let w = KD + 1;
+    if n < KD + 2 {
+        return Ok(0);
+    }
+    let cols = n - KD - 1;
+    // Column j: pivot dj and the sub-diagonal part c (D_j L_ij), rows j+1..=j+KD.
+    let mut dj = l[0];
+    let mut c = [0.0f64; KD];
+    c.copy_from_slice(&l[1..=KD]);
+    let mut ratio = *max_ratio;
     for (j, &cm) in colmax[..cols].iter().enumerate() {
-        let base = j * w;
-        // Column j and the KD columns it updates: entries (j + d) * w + (r - d), r <= KD.
-        let win = &mut l[base..base + KD * w + 1];
-        let dj = win[0];
+        // Columns j..=j+KD (entries (j + d) * w + (r - d), r <= KD, relative).
+        let win = &mut l[j * w..(j + KD + 1) * w];
         if !(dj.is_finite()) || dj == 0.0 {
             return Err(BandError::ZeroPivot {
                 row: j,
@@ -263,22 +391,36 @@ fn factor_fixed<const KD: usize>(
                 value: dj,
             });
         }
-        let mut c = [0.0f64; KD];
-        c.copy_from_slice(&win[1..=KD]);
         let mut lv = [0.0f64; KD];
         for (v, cr) in lv.iter_mut().zip(&c) {
             *v = cr / dj;
         }
+        win[0] = dj;
         win[1..=KD].copy_from_slice(&lv);
-        for d in 1..=KD {
-            let lij = lv[d - 1];
+        // Column j + 1 (rows j+1..=j+1+KD) into registers; its last row is outside j's band.
+        let l0 = lv[0];
+        let next = &win[w..2 * w];
+        let dn = M::nmadd(next[0], c[0], l0);
+        let mut cn = [0.0f64; KD];
+        for ((v, x), cr) in cn[..KD - 1].iter_mut().zip(&next[1..KD]).zip(&c[1..]) {
+            *v = M::nmadd(*x, *cr, l0);
+        }
+        cn[KD - 1] = next[KD];
+        // Columns j + d, d = 2..=KD, rows j+d..=j+KD, in memory.
+        for d in 2..=KD {
+            let ld = lv[d - 1];
             let col = &mut win[d * w..d * w + (KD + 1 - d)];
             for (x, cr) in col.iter_mut().zip(&c[d - 1..]) {
-                *x -= cr * lij;
+                *x = M::nmadd(*x, *cr, ld);
             }
         }
-        *max_ratio = max_ratio.max(cm / dj.abs());
+        ratio = ratio.max(cm / dj.abs());
+        dj = dn;
+        c = cn;
     }
+    l[cols * w] = dj;
+    l[cols * w + 1..cols * w + 1 + KD].copy_from_slice(&c);
+    *max_ratio = ratio;
     Ok(cols)
 }
 
@@ -293,6 +435,11 @@ pub struct BandLdlt {
 }
 
 impl BandLdlt {
+    /// Matrix size.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
     /// The pivots `D`.
     pub fn pivots(&self) -> Vec<f64> {
         (0..self.n).map(|j| self.l[j * (self.kd + 1)]).collect()
@@ -320,51 +467,39 @@ impl BandLdlt {
         self.pivot_growth
     }
 
-    /// Solves `K x = b` in place: `L y = b` (forward, by columns), `z = D^-1 y`,
-    /// `L^T x = z` (backward, by rows). Cost `2 n kd` multiply-adds and `n` divisions.
-    /// Interior columns of the common half-bandwidths run a fixed-bandwidth kernel with the
-    /// same operations in the same order (bit-for-bit the generic result).
+    /// Solves `K x = b` in place (`x` holds `b` on entry, length `n`): `L y = b` (forward),
+    /// `L^T x = D^-1 y` (backward, the division by `D_j` folded into row `j`).
+    ///
+    /// Cost `2 n kd` multiply-adds and `n` divisions. Each sweep is a dependency chain of one
+    /// multiply-add per row (`x_i` needs `x_{i-1}`), so for small `kd` the time is
+    /// `~ 2 n t_fma` latency. For the beam bandwidths (5, 7, 8, 11, 14) both sweeps are
+    /// row-oriented, farthest term first (the nearest, on the chain, last and
+    /// held in a register); other `kd` use column axpys forward and four partial sums
+    /// per row backward. Multiply-adds are fused on AVX2 + FMA CPUs (see
+    /// [`BandMatrix::ldlt`]). To solve two right-hand sides with one factor use
+    /// [`Self::solve2_in_place`]: the two chains interleave, for about the time of one.
     pub fn solve_in_place(&self, x: &mut [f64]) {
-        let (n, kd) = (self.n, self.kd);
-        let interior = n.saturating_sub(kd);
-        let l = &self.l;
-        let fwd_done = match kd {
-            5 => forward_fixed::<5>(l, x, interior),
-            7 => forward_fixed::<7>(l, x, interior),
-            8 => forward_fixed::<8>(l, x, interior),
-            11 => forward_fixed::<11>(l, x, interior),
-            _ => 0,
-        };
-        let w = kd + 1;
-        for j in fwd_done..n {
-            let xj = x[j];
-            let m = kd.min(n - 1 - j);
-            for (xi, lij) in x[j + 1..j + 1 + m].iter_mut().zip(&l[j * w + 1..]) {
-                *xi -= lij * xj;
-            }
-        }
-        for (xj, dj) in x.iter_mut().zip(l.iter().step_by(w)) {
-            *xj /= dj;
-        }
-        let bwd_from = if matches!(kd, 5 | 7 | 8 | 11) {
-            interior
-        } else {
-            0
-        };
-        for j in (bwd_from..n).rev() {
-            let m = kd.min(n - 1 - j);
-            let mut s = x[j];
-            for (lij, xi) in l[j * w + 1..j * w + 1 + m].iter().zip(&x[j + 1..]) {
-                s -= lij * xi;
-            }
-            x[j] = s;
-        }
-        match kd {
-            5 => backward_fixed::<5>(l, x, bwd_from),
-            7 => backward_fixed::<7>(l, x, bwd_from),
-            8 => backward_fixed::<8>(l, x, bwd_from),
-            11 => backward_fixed::<11>(l, x, bwd_from),
-            _ => {}
+        assert_eq!(x.len(), self.n, "right-hand side length");
+        let (xs, _) = x.as_chunks_mut::<1>();
+        dispatch(SolveOp { f: self, x: xs });
+    }
+
+    /// Solves `K a' = a` and `K b' = b` in place with one pass over the factor: the same
+    /// operations per right-hand side as [`Self::solve_in_place`] (the results are bit-for-bit
+    /// those of two single solves), on interleaved pairs so each multiply-add is one 2-lane
+    /// vector instruction and the two dependency chains overlap. Cost `2 n kd` multiply-adds
+    /// per right-hand side, `2 n` scalar copies in and out.
+    pub fn solve2_in_place(&self, a: &mut [f64], b: &mut [f64]) {
+        assert_eq!(a.len(), self.n, "right-hand side length");
+        assert_eq!(b.len(), self.n, "right-hand side length");
+        let mut pairs: Vec<[f64; 2]> = a.iter().zip(b.iter()).map(|(p, q)| [*p, *q]).collect();
+        dispatch(SolveOp {
+            f: self,
+            x: &mut pairs,
+        });
+        for ((p, q), v) in a.iter_mut().zip(b.iter_mut()).zip(&pairs) {
+            *p = v[0];
+            *q = v[1];
         }
     }
 
@@ -374,33 +509,159 @@ impl BandLdlt {
         self.solve_in_place(&mut x);
         x
     }
-}
 
-/// Forward substitution `x_{j+d} -= L_{j+d,j} x_j` over columns `0..cols` (`cols + KD <= n`),
-/// bandwidth fixed at compile time. Returns `cols`.
-fn forward_fixed<const KD: usize>(l: &[f64], x: &mut [f64], cols: usize) -> usize {
-    let w = KD + 1;
-    for j in 0..cols {
-        let lc = &l[j * w + 1..j * w + 1 + KD];
-        let (head, tail) = x.split_at_mut(j + 1);
-        let xj = head[j];
-        for (xi, lij) in tail[..KD].iter_mut().zip(lc) {
-            *xi -= lij * xj;
+    /// The solve on `R` interleaved right-hand sides with the multiply-add `M`.
+    #[inline(always)]
+    fn solve_with<const R: usize, M: Madd>(&self, x: &mut [[f64; R]]) {
+        let l = &self.l[..];
+        match self.kd {
+            5 => {
+                forward_fixed::<5, R, M>(l, x);
+                backward_fixed::<5, R, M>(l, x);
+            }
+            7 => {
+                forward_fixed::<7, R, M>(l, x);
+                backward_fixed::<7, R, M>(l, x);
+            }
+            8 => {
+                forward_fixed::<8, R, M>(l, x);
+                backward_fixed::<8, R, M>(l, x);
+            }
+            11 => {
+                forward_fixed::<11, R, M>(l, x);
+                backward_fixed::<11, R, M>(l, x);
+            }
+            14 => {
+                forward_fixed::<14, R, M>(l, x);
+                backward_fixed::<14, R, M>(l, x);
+            }
+            kd => {
+                forward_generic::<R, M>(l, kd, x);
+                backward_generic::<R, M>(l, kd, x);
+            }
         }
     }
-    cols
 }
 
-/// Backward substitution `x_j -= sum_d L_{j+d,j} x_{j+d}` over rows `cols-1..=0`
-/// (`cols + KD <= n`; rows `>= cols` done), bandwidth fixed at compile time.
-fn backward_fixed<const KD: usize>(l: &[f64], x: &mut [f64], cols: usize) {
+/// `s -= a x` on each of `R` lanes.
+#[inline(always)]
+fn nmadd_lanes<const R: usize, M: Madd>(s: &mut [f64; R], a: f64, x: &[f64; R]) {
+    for (sr, xr) in s.iter_mut().zip(x) {
+        *sr = M::nmadd(*sr, a, *xr);
+    }
+}
+
+/// Forward substitution `x_i -= sum_{d = KD..1} L_{i,i-d} x_{i-d}` by rows, farthest term
+/// first; the two nearest unknowns (on the dependency chain) stay in registers, the others
+/// are re-read (stored at least two rows earlier). The order of the operations on each `x_i`
+/// is that of the column axpys in [`forward_generic`].
+#[inline(always)]
+fn forward_fixed<const KD: usize, const R: usize, M: Madd>(l: &[f64], x: &mut [[f64; R]]) {
+    let n = x.len();
     let w = KD + 1;
-    for j in (0..cols).rev() {
-        let lc = &l[j * w + 1..j * w + 1 + KD];
+    for i in 0..KD.min(n) {
+        let mut s = x[i];
+        for (j, xj) in x[..i].iter().enumerate() {
+            nmadd_lanes::<R, M>(&mut s, l[j * w + (i - j)], xj);
+        }
+        x[i] = s;
+    }
+    if n <= KD {
+        return;
+    }
+    let (mut p2, mut p1) = (x[KD - 2], x[KD - 1]);
+    for i in KD..n {
+        // L_{i,i-d} = l[(i - d) w + d]; relative to (i - KD) w with q = KD - d: q w + KD - q.
+        let lr = &l[(i - KD) * w..i * w];
+        let mut s = x[i];
+        for (q, xq) in x[i - KD..i - 2].iter().enumerate() {
+            nmadd_lanes::<R, M>(&mut s, lr[q * w + (KD - q)], xq);
+        }
+        nmadd_lanes::<R, M>(&mut s, lr[(KD - 2) * w + 2], &p2);
+        nmadd_lanes::<R, M>(&mut s, lr[(KD - 1) * w + 1], &p1);
+        x[i] = s;
+        p2 = p1;
+        p1 = s;
+    }
+}
+
+/// Backward substitution `x_j = y_j / D_j - sum_{d = KD..1} L_{j+d,j} x_{j+d}` by rows
+/// (contiguous column `j` of the factor), farthest term first, the two nearest unknowns in
+/// registers.
+#[inline(always)]
+fn backward_fixed<const KD: usize, const R: usize, M: Madd>(l: &[f64], x: &mut [[f64; R]]) {
+    let n = x.len();
+    let w = KD + 1;
+    for j in (n.saturating_sub(KD)..n).rev() {
+        let m = n - 1 - j;
+        let dj = l[j * w];
+        let mut s = x[j].map(|v| v / dj);
+        for d in (1..=m).rev() {
+            nmadd_lanes::<R, M>(&mut s, l[j * w + d], &x[j + d]);
+        }
+        x[j] = s;
+    }
+    if n <= KD {
+        return;
+    }
+    let (mut p2, mut p1) = (x[n - KD + 1], x[n - KD]);
+    for j in (0..n - KD).rev() {
+        let lc = &l[j * w..(j + 1) * w];
+        let dj = lc[0];
+        let mut s = x[j].map(|v| v / dj);
+        for (d, xd) in x[j + 3..=j + KD].iter().enumerate().rev() {
+            nmadd_lanes::<R, M>(&mut s, lc[d + 3], xd);
+        }
+        nmadd_lanes::<R, M>(&mut s, lc[2], &p2);
+        nmadd_lanes::<R, M>(&mut s, lc[1], &p1);
+        x[j] = s;
+        p2 = p1;
+        p1 = s;
+    }
+}
+
+/// Forward substitution by columns (any `kd`): `x_{j+1..=j+kd} -= L_{., j} x_j`, contiguous
+/// axpys.
+#[inline(always)]
+fn forward_generic<const R: usize, M: Madd>(l: &[f64], kd: usize, x: &mut [[f64; R]]) {
+    let n = x.len();
+    let w = kd + 1;
+    for j in 0..n {
+        let m = kd.min(n - 1 - j);
         let (head, tail) = x.split_at_mut(j + 1);
+        let xj = head[j];
+        for (xi, lij) in tail[..m].iter_mut().zip(&l[j * w + 1..]) {
+            nmadd_lanes::<R, M>(xi, *lij, &xj);
+        }
+    }
+}
+
+/// Backward substitution by rows (any `kd`): `x_j = y_j / D_j - sum_d L_{j+d,j} x_{j+d}`,
+/// the sum in four interleaved partial sums (`d mod 4`) so long rows are not one chain.
+#[inline(always)]
+fn backward_generic<const R: usize, M: Madd>(l: &[f64], kd: usize, x: &mut [[f64; R]]) {
+    let n = x.len();
+    let w = kd + 1;
+    for j in (0..n).rev() {
+        let m = kd.min(n - 1 - j);
+        let lc = &l[j * w + 1..j * w + 1 + m];
+        let (head, tail) = x.split_at_mut(j + 1);
+        let xs = &tail[..m];
+        let mut acc = [[0.0f64; R]; 4];
+        let mut lq = lc.chunks_exact(4);
+        let mut xq = xs.chunks_exact(4);
+        for (l4, x4) in (&mut lq).zip(&mut xq) {
+            for k in 0..4 {
+                nmadd_lanes::<R, M>(&mut acc[k], -l4[k], &x4[k]);
+            }
+        }
+        for (k, (lk, xk)) in lq.remainder().iter().zip(xq.remainder()).enumerate() {
+            nmadd_lanes::<R, M>(&mut acc[k], -lk, xk);
+        }
+        let dj = l[j * w];
         let mut s = head[j];
-        for (lij, xi) in lc.iter().zip(&tail[..KD]) {
-            s -= lij * xi;
+        for (r, sr) in s.iter_mut().enumerate() {
+            *sr = *sr / dj - ((acc[0][r] + acc[1][r]) + (acc[2][r] + acc[3][r]));
         }
         head[j] = s;
     }
@@ -427,7 +688,7 @@ mod tests {
     }
 
     /// The factorisation and solve as they were before the fixed-bandwidth kernels (the
-    /// straightforward column loop), kept as the reference the kernels must match bit for bit.
+    /// straightforward column loop): the portable factor must match it bit for bit.
     fn reference_ldlt(k: &BandMatrix) -> (Vec<f64>, f64) {
         let (n, kd, w) = (k.n, k.kd, k.kd + 1);
         let mut l = k.data.clone();
@@ -513,20 +774,52 @@ mod tests {
         k
     }
 
-    /// The fixed-bandwidth kernels (kd = 5, 7, 8, 11) and the generic loop (other kd) give
-    /// the reference factor, pivot growth and solution bit for bit, for every size from
-    /// below the bandwidth to many bandwidths (boundary columns included). Exact equality is
-    /// the claim: the kernels perform the same IEEE operations in the same order.
+    /// `LDL^T` of the dense copy (nalgebra), no pivoting, the textbook right-looking loop:
+    /// `(L, D)`. `None` at an exactly zero or non-finite pivot.
+    fn dense_ldlt(k: &BandMatrix) -> Option<(nalgebra::DMatrix<f64>, Vec<f64>)> {
+        let n = k.n();
+        let mut a = nalgebra::DMatrix::from_fn(n, n, |i, j| k.get(i, j));
+        let mut l = nalgebra::DMatrix::<f64>::identity(n, n);
+        let mut d = vec![0.0; n];
+        for j in 0..n {
+            d[j] = a[(j, j)];
+            if d[j] == 0.0 || !d[j].is_finite() {
+                return None;
+            }
+            for i in j + 1..n {
+                l[(i, j)] = a[(i, j)] / d[j];
+            }
+            for c in j + 1..n {
+                for r in c..n {
+                    a[(r, c)] -= a[(r, j)] * l[(c, j)];
+                }
+            }
+        }
+        Some((l, d))
+    }
+
+    /// Random band matrices with one tiny pivot: `K_pp` is shifted so that the `p`-th pivot
+    /// of the exact factorisation is `delta` (the leading `(p+1) x (p+1)` minor is nearly
+    /// singular); the later pivots then carry a growth of `~1 / delta`.
+    fn tiny_pivot_band(n: usize, kd: usize, p: usize, delta: f64, rng: &mut Rng) -> BandMatrix {
+        let mut k = random_band(n, kd, false, 0.0, rng);
+        let (_, d) = dense_ldlt(&k).expect("factorable");
+        k.add(p, p, delta - d[p]);
+        k
+    }
+
+    /// The portable kernels (separate multiply and subtraction) give the factor and pivot
+    /// growth of the straightforward column loop bit for bit (the same IEEE operations in the
+    /// same order), for every size from below the bandwidth to many bandwidths.
     #[test]
-    fn kernels_match_reference_bit_for_bit() {
+    fn portable_factor_matches_reference_bit_for_bit() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-        for kd in [1usize, 3, 5, 7, 8, 11, 13] {
-            for n in [1usize, 2, kd, kd + 1, 2 * kd + 3, 57] {
+        for kd in [1usize, 3, 5, 7, 8, 11, 13, 14] {
+            for n in [1usize, 2, kd, kd + 1, kd + 2, 2 * kd + 3, 57] {
                 for dominant in [true, false] {
                     let k = random_band(n, kd, dominant, 0.5, &mut rng);
                     let (l_ref, g_ref) = reference_ldlt(&k);
-                    let Ok(f) = k.ldlt() else {
-                        // A zero pivot: the reference must have one too.
+                    let Ok(f) = k.ldlt_with::<Separate>() else {
                         assert!(l_ref
                             .iter()
                             .step_by(k.kd() + 1)
@@ -534,13 +827,140 @@ mod tests {
                         continue;
                     };
                     assert_eq!(f.l, l_ref, "factor kd {kd} n {n}");
-                    assert_eq!(
-                        f.pivot_growth().to_bits(),
-                        g_ref.to_bits(),
-                        "growth kd {kd} n {n}"
-                    );
-                    let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
-                    assert_eq!(f.solve(&b), reference_solve(n, k.kd(), &l_ref, &b));
+                    assert_eq!(f.pivot_growth().to_bits(), g_ref.to_bits());
+                }
+            }
+        }
+    }
+
+    /// Both kernel flavours (fused multiply-adds as dispatched on this CPU, and portable)
+    /// against the dense nalgebra `LDL^T`: same inertia, and factor entries within
+    /// `|F - F_ref| <= 1e-13 g^2 max(1, |F_ref|)` with `g` the pivot growth. The two
+    /// computations are the same algorithm and differ only by the rounding of each operation
+    /// (`<= 1 ulp`, 1.1e-16); a perturbation of a pivot is amplified by at most `~g` in the
+    /// multipliers and again in the later pivots, hence `g^2`, with a margin of ~100 for the
+    /// `<= kd + 1` terms per entry. Random SPD and indefinite matrices, and indefinite ones
+    /// with a tiny pivot (`1e-6 .. 1e-9` of the entries) whose sign must come out right.
+    #[test]
+    fn factor_matches_dense_reference_ldlt() {
+        let mut rng = Rng(0x5151_2026_dead_beef);
+        let mut tiny_checked = 0;
+        for kd in [1usize, 2, 5, 7, 8, 11, 13, 14, 20] {
+            for n in [1usize, kd, kd + 1, kd + 2, 2 * kd + 5, 70] {
+                let mut cases: Vec<BandMatrix> = vec![
+                    random_band(n, kd, true, 0.1, &mut rng),
+                    random_band(n, kd, false, 0.0, &mut rng),
+                    random_band(n, kd, true, -2.0, &mut rng),
+                ];
+                if n > 4 {
+                    for delta in [1e-6, -1e-6, 1e-9, -1e-9] {
+                        let p = 1 + (rng.next().abs() * (n - 3) as f64) as usize;
+                        cases.push(tiny_pivot_band(n, kd, p, delta, &mut rng));
+                    }
+                }
+                for (case, k) in cases.iter().enumerate() {
+                    let Some((l_ref, d_ref)) = dense_ldlt(k) else {
+                        continue;
+                    };
+                    let kdk = k.kd();
+                    for (name, f) in [
+                        ("dispatched", k.ldlt()),
+                        ("portable", k.ldlt_with::<Separate>()),
+                        ("fused", k.ldlt_with::<Fused>()),
+                    ] {
+                        let f = f.unwrap_or_else(|e| panic!("{name} kd {kd} n {n}: {e}"));
+                        let g = f.pivot_growth().max(1.0);
+                        let tol = 1e-13 * g * g;
+                        for j in 0..n {
+                            let d = f.l[j * (kdk + 1)];
+                            assert!(
+                                (d - d_ref[j]).abs() <= tol * d_ref[j].abs().max(1.0),
+                                "{name} D_{j} {d:e} vs {:e} kd {kd} n {n} case {case}",
+                                d_ref[j]
+                            );
+                            assert_eq!(d < 0.0, d_ref[j] < 0.0, "{name} sign D_{j}");
+                            for i in j + 1..=(j + kdk).min(n - 1) {
+                                let v = f.l[j * (kdk + 1) + (i - j)];
+                                let r = l_ref[(i, j)];
+                                assert!(
+                                    (v - r).abs() <= tol * r.abs().max(1.0),
+                                    "{name} L_{i},{j} {v:e} vs {r:e} kd {kd} n {n} case {case}"
+                                );
+                            }
+                        }
+                        let neg = d_ref.iter().filter(|d| **d < 0.0).count();
+                        assert_eq!(f.inertia(), (neg, 0, n - neg), "{name} kd {kd} n {n}");
+                        if case >= 3 {
+                            tiny_checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(tiny_checked >= 100, "only {tiny_checked} tiny-pivot checks");
+    }
+
+    /// The inertia of matrices with a tiny pivot against faer's dense eigenvalues (Sylvester:
+    /// the pivot signs count the negative eigenvalues however unstable the factorisation is,
+    /// as long as no computed pivot changes sign), both kernel flavours.
+    #[test]
+    fn tiny_pivot_inertia_matches_eigenvalues() {
+        let mut rng = Rng(0x0bad_cafe_1234_5678);
+        let mut checked = 0;
+        for kd in [5usize, 7, 8, 11, 14, 30] {
+            for n in [kd + 3, 60] {
+                for delta in [1e-7, -1e-7, 1e-10, -1e-10] {
+                    let p = n / 3;
+                    let k = tiny_pivot_band(n, kd, p, delta, &mut rng);
+                    let evals = k
+                        .to_dense()
+                        .self_adjoint_eigenvalues(faer::Side::Lower)
+                        .unwrap();
+                    let amax = evals.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+                    if evals.iter().any(|e| e.abs() < 1e-8 * amax) {
+                        continue;
+                    }
+                    let neg = evals.iter().filter(|&&e| e < 0.0).count();
+                    for f in [k.ldlt().unwrap(), k.ldlt_with::<Separate>().unwrap()] {
+                        assert!(f.pivot_growth() > 1e5, "growth {:e}", f.pivot_growth());
+                        assert_eq!(f.inertia(), (neg, 0, n - neg), "kd {kd} n {n} {delta:e}");
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked >= 30, "only {checked} checked");
+    }
+
+    /// `solve2_in_place` gives two single solves bit for bit (the same operations per
+    /// right-hand side), for the fixed kernels and the generic path, dispatched and portable;
+    /// and the portable solve is within round-off of the reference loop (same forward order,
+    /// backward order reversed): `|x - x_ref| <= 1e-12 cond-free scale` checked through the
+    /// residual in `random_band_solves_and_inertia_match_dense`.
+    #[test]
+    fn solve2_matches_two_solves_bit_for_bit() {
+        let mut rng = Rng(0x2222_3333_4444_5555);
+        for kd in [1usize, 3, 5, 7, 8, 11, 13, 14, 20] {
+            for n in [1usize, 2, kd, kd + 1, kd + 2, 3 * kd + 1, 64] {
+                let k = random_band(n, kd, true, 0.5, &mut rng);
+                let f = k.ldlt().unwrap();
+                let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+                let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+                let (mut a2, mut b2) = (a.clone(), b.clone());
+                f.solve2_in_place(&mut a2, &mut b2);
+                assert_eq!(a2, f.solve(&a), "kd {kd} n {n}");
+                assert_eq!(b2, f.solve(&b), "kd {kd} n {n}");
+                let mut pa: Vec<[f64; 2]> = a.iter().zip(&b).map(|(p, q)| [*p, *q]).collect();
+                f.solve_with::<2, Separate>(&mut pa);
+                let mut sa: Vec<[f64; 1]> = a.iter().map(|p| [*p]).collect();
+                f.solve_with::<1, Separate>(&mut sa);
+                for (p, s) in pa.iter().zip(&sa) {
+                    assert_eq!(p[0].to_bits(), s[0].to_bits());
+                }
+                let xr = reference_solve(n, k.kd(), &f.l, &a);
+                let scale = xr.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for (s, r) in sa.iter().zip(&xr) {
+                    assert!((s[0] - r).abs() <= 1e-12 * scale, "kd {kd} n {n}");
                 }
             }
         }
@@ -551,14 +971,15 @@ mod tests {
     ///
     /// Tolerances: the residual `||K x - b||_inf <= 1e-12 max_i (|K| |x| + |b|)_i` is the
     /// backward error of `LDL^T` without pivoting, `~ (2 kd + 1) eps g` with pivot growth
-    /// `g <= 100` (checked; matrices above it are skipped) and `kd <= 13`: `27 x 1.1e-16 x
-    /// 100 = 3e-13`, with a factor 3 margin. The forward error against the dense solution is
+    /// `g <= 100` (checked; matrices above it are skipped) and `kd <= 20`: `41 x 1.1e-16 x
+    /// 100 = 4.5e-13`, with a factor 2 margin. The portable kernels' solution is checked
+    /// against the dispatched one (`1e-10` relative: round-off times `cond <= 1e8`). The forward error against the dense solution is
     /// bounded by `cond(K)` times the relative residual (`cond` from the eigenvalues).
     #[test]
     fn random_band_solves_and_inertia_match_dense() {
         let mut rng = Rng(0x1234_5678_9abc_def1);
         let mut indefinite_checked = 0;
-        for kd in [2usize, 5, 7, 8, 11, 13] {
+        for kd in [2usize, 5, 7, 8, 11, 13, 14, 20] {
             for n in [kd + 1, 40, 90] {
                 for (dominant, shift) in [(true, 0.1), (true, -2.0), (false, 0.0)] {
                     let k = random_band(n, kd, dominant, shift, &mut rng);
@@ -584,6 +1005,13 @@ mod tests {
                     }
                     let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
                     let x = f.solve(&b);
+                    let mut xp: Vec<[f64; 1]> = b.iter().map(|v| [*v]).collect();
+                    k.ldlt_with::<Separate>()
+                        .unwrap()
+                        .solve_with::<1, Separate>(&mut xp);
+                    for (xs, xq) in x.iter().zip(&xp) {
+                        assert!((xs - xq[0]).abs() <= 1e-10 * xs.abs().max(1.0));
+                    }
                     let kx = k.mul_vec(&x);
                     let scale = k
                         .abs_mul_vec(&x)
