@@ -8,7 +8,11 @@
 //! ("elem/s"): `n kd (kd + 1) / 2` for the factorisation, `2 n kd` for a solve. The
 //! `dense_bound` group is the reference rate of this machine: faer's dense matrix product
 //! `C = A B` of in-cache 64 x 64 matrices (`64^3` multiply-adds, one thread), and an
-//! in-cache length-8 axpy loop (the shape of the band update) for comparison.
+//! in-cache length-8 axpy loop (the shape of the band update) for comparison, and the two
+//! dependency-chain floors of the band kernels at n = 1200 (`pivot_chain_1200`: one division
+//! and one multiply-add per column, what a factorisation cannot beat; `fma_chain_2400`: one
+//! multiply-add per row of two sweeps, what a solve cannot beat). `band_solve2` solves two
+//! right-hand sides with one factor (`BandLdlt::solve2_in_place`).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use faer::sparse::SparseColMat;
@@ -52,6 +56,17 @@ fn bench(c: &mut Criterion) {
         g.throughput(Throughput::Elements(2 * n * kd));
         g.bench_with_input(BenchmarkId::new("band_solve", ne), &ne, |b, _| {
             b.iter(|| black_box(f.solve(&u)))
+        });
+        // Two right-hand sides with one factor (the continuation's K a = -R, K b = R_p).
+        g.throughput(Throughput::Elements(4 * n * kd));
+        let (mut xa, mut xb) = (u.clone(), u.clone());
+        g.bench_with_input(BenchmarkId::new("band_solve2", ne), &ne, |b, _| {
+            b.iter(|| {
+                xa.copy_from_slice(&u);
+                xb.copy_from_slice(&u);
+                f.solve2_in_place(&mut xa, &mut xb);
+                black_box((&xa, &xb));
+            })
         });
         g.throughput(Throughput::Elements(1));
         let trip = k.triplets();
@@ -102,7 +117,52 @@ fn dense_bound(c: &mut Criterion) {
             black_box(&y);
         })
     });
+    // The latency floors of the band kernels at n = 1200 (200 quadratic elements), run with
+    // AVX2 + FMA as the kernels are (pulp::x86::V3, when the CPU has it). A factorisation
+    // cannot beat its pivot chain `D_{j+1} = K - c (c / D_j)` (one division and one
+    // multiply-add per column), a solve its two substitution chains (one multiply-add per
+    // row and sweep). Throughput is in chain steps per second.
+    let n = 1200usize;
+    let cs: Vec<f64> = (0..n).map(|i| 0.3 + 1e-3 * (i % 7) as f64).collect();
+    g.throughput(Throughput::Elements(n as u64));
+    g.bench_function("pivot_chain_1200", |b| {
+        b.iter(|| black_box(with_fma(|| pivot_chain(black_box(&cs)))))
+    });
+    g.throughput(Throughput::Elements(2 * n as u64));
+    g.bench_function("fma_chain_2400", |b| {
+        b.iter(|| black_box(with_fma(|| fma_chain(black_box(&cs)))))
+    });
     g.finish();
+}
+
+/// `d <- 4 - c (c / d)` over `c`: the factorisation's pivot chain.
+#[inline(always)]
+fn pivot_chain(cs: &[f64]) -> f64 {
+    let mut d = 4.0f64;
+    for c in cs {
+        d = (-c).mul_add(c / d, 4.0);
+    }
+    d
+}
+
+/// `x <- b - l x`, twice over `c` (a forward and a backward sweep): a solve's chains.
+#[inline(always)]
+fn fma_chain(cs: &[f64]) -> f64 {
+    let mut x = 1.0f64;
+    for c in cs.iter().chain(cs.iter().rev()) {
+        x = (-c).mul_add(x, 1.0);
+    }
+    x
+}
+
+/// Runs `f` compiled for AVX2 + FMA when the CPU has them (as the band kernels are).
+#[inline(always)]
+fn with_fma<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return simd.vectorize(f);
+    }
+    f()
 }
 
 criterion_group!(benches, bench, dense_bound);
