@@ -114,10 +114,21 @@ fn mode_one_reproduces_the_elastica_to_170_degrees() {
     assert_eq!(sp.index_change, (Some(0), Some(1)));
     let th_bp = measures(&d, &bp.u).base_rotation.abs();
     let th_meet = 2.0 * common::ends_meet_modulus().asin();
-    // The crossing of an eigenvalue is more mesh-sensitive than the path: measured 1.35e-4 rad
-    // at 256 elements, 1.6e-6 at 512; tolerance 2e-4 rad.
+    // The branch point's position is limited by round-off, not by the mesh. Near it the
+    // corrector's matrix is nearly singular (K is, and at a branch point so is the bordered
+    // PALC matrix): Newton stalls at residuals 1e-13..3e-11 and the test function, the
+    // eigenvalue of K nearest zero (slope ~1e-11 per unit arclength there, max |K_ij| ~2.5e3),
+    // scatters by ~1e-13 from probe to probe, so its computed sign change lies anywhere in a
+    // band ~1e-2 of arclength wide, ~5e-4 rad of end rotation. Measured |theta_bp - theta_meet|
+    // (issue 13): 1.97e-4 rad with the scalar band kernels of before, 4.1e-5 with the
+    // portable kernels, 2.80e-4 with the AVX2 + FMA kernels (round-off only); with relative
+    // 1e-16 noise on the factored band or on the assembled tangent, 32 runs: 2.8e-5..5.5e-4,
+    // one 2.9e-3; 512 elements: 3.5e-5..4.9e-4 (8 runs, the same floor). Localising the
+    // eigenvalue's zero instead of the inertia's change gives the same points (the inertia
+    // agrees with the computed eigenvalue's sign at every probe: the scatter is in the
+    // corrected state). Tolerance 5e-3 rad (0.29 deg; the path points are 1-3 deg apart here).
     assert!(
-        (th_bp - th_meet).abs() < 2e-4,
+        (th_bp - th_meet).abs() < 5e-3,
         "BP at {} deg, ends meet at {} deg",
         th_bp.to_degrees(),
         th_meet.to_degrees()
