@@ -162,21 +162,23 @@ impl BandMatrix {
         dispatch(LdltOp(self))
     }
 
-    /// [`Self::ldlt`] with the multiply-add `M`.
+    /// [`Self::ldlt`] with the multiply-add `M` (inlined into [`dispatch`]'s instruction-set
+    /// context).
+    #[inline(always)]
     fn ldlt_with<M: Madd>(&self) -> Result<BandLdlt, BandError> {
         let n = self.n;
         let kd = self.kd;
-        let mut l = self.data.clone();
-        let colmax = self.row_col_max_abs();
         let mut max_ratio = 0.0f64;
-        let done = match kd {
-            5 => factor_fixed::<5, M>(&mut l, &colmax, n, &mut max_ratio)?,
-            7 => factor_fixed::<7, M>(&mut l, &colmax, n, &mut max_ratio)?,
-            8 => factor_fixed::<8, M>(&mut l, &colmax, n, &mut max_ratio)?,
-            11 => factor_fixed::<11, M>(&mut l, &colmax, n, &mut max_ratio)?,
-            14 => factor_fixed::<14, M>(&mut l, &colmax, n, &mut max_ratio)?,
-            _ => 0,
+        let fixed = match kd {
+            5 => factor_fixed::<5, 10, M>(&self.data, n, &mut max_ratio)?,
+            7 => factor_fixed::<7, 14, M>(&self.data, n, &mut max_ratio)?,
+            8 => factor_fixed::<8, 16, M>(&self.data, n, &mut max_ratio)?,
+            11 => factor_fixed::<11, 22, M>(&self.data, n, &mut max_ratio)?,
+            14 => factor_fixed::<14, 28, M>(&self.data, n, &mut max_ratio)?,
+            _ => None,
         };
+        let (mut l, colmax, done) =
+            fixed.unwrap_or_else(|| (self.data.clone(), self.row_col_max_abs(), 0));
         for j in done..n {
             factor_column::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio)?;
         }
@@ -359,29 +361,46 @@ fn factor_column<M: Madd>(
 }
 
 /// Columns `0..n - KD - 1` of the factorisation with the half-bandwidth `KD` fixed at
-/// compile time (returns that count; the caller finishes the last `KD + 1` columns with
-/// [`factor_column`]). Column `j + 1`, the next pivot column, is updated into registers and
-/// never stored before it is factored, so the pivot chain `D_j -> L_{j+1,j} -> D_{j+1}` is a
-/// division and a multiply-add; the other `KD - 1` columns are updated in memory. Each entry
-/// receives the same operations in the same order as in [`factor_column`].
+/// compile time (`P >= 2 KD - 1` the length of the zero-padded multiplier column), from the
+/// band `src` of `K`. Returns the band (the factored columns; the last `KD + 1` updated, not
+/// factored), the row/column maxima `|K_ij|` of [`BandMatrix::row_col_max_abs`] and the
+/// count of factored columns; the caller finishes the last `KD + 1` columns with
+/// [`factor_column`]. `None` when `n < KD + 2`.
+///
+/// The maxima of column `j + KD + 1` of `K` are taken at the end of step `j`, when it first
+/// enters the window (no separate pass). Column `j + 1`, the next pivot column, is updated
+/// into registers and never stored before it is factored, so the pivot chain
+/// `D_j -> L_{j+1,j} -> D_{j+1}` is a division and a multiply-add; the other `KD - 1`
+/// columns are updated in memory, each as `KD` lanes (the multipliers padded with zeros past
+/// row `j + KD`: those entries get `x - 0 L_kj = x`), i.e. whole 4-wide vectors where `KD`
+/// is a multiple of 4. Each entry receives the same operations in the same order as in
+/// [`factor_column`].
+#[allow(clippy::type_complexity)]
 #[inline(always)]
-fn factor_fixed<const KD: usize, M: Madd>(
-    l: &mut [f64],
-    colmax: &[f64],
+fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
+    src: &[f64],
     n: usize,
     max_ratio: &mut f64,
-) -> Result<usize, BandError> {
+) -> Result<Option<(Vec<f64>, Vec<f64>, usize)>, BandError> {
     let w = KD + 1;
+    const { assert!(P >= 2 * KD - 1) };
     if n < KD + 2 {
-        return Ok(0);
+        return Ok(None);
     }
     let cols = n - KD - 1;
-    // Column j: pivot dj and the sub-diagonal part c (D_j L_ij), rows j+1..=j+KD.
+    let mut l = src.to_vec();
+    // Row/column maxima, padded by w so every column's window is whole.
+    let mut m = vec![0.0f64; n + w];
+    for k in 0..=KD {
+        raise_maxima::<KD>(src, &mut m, k);
+    }
+    // Column j: pivot dj and the sub-diagonal part c (D_j L_ij), rows j+1..=j+KD, in cp
+    // padded with zeros.
     let mut dj = l[0];
-    let mut c = [0.0f64; KD];
-    c.copy_from_slice(&l[1..=KD]);
+    let mut cp = [0.0f64; P];
+    cp[..KD].copy_from_slice(&l[1..=KD]);
     let mut ratio = *max_ratio;
-    for (j, &cm) in colmax[..cols].iter().enumerate() {
+    for j in 0..cols {
         // Columns j..=j+KD (entries (j + d) * w + (r - d), r <= KD, relative).
         let win = &mut l[j * w..(j + KD + 1) * w];
         if !(dj.is_finite()) || dj == 0.0 {
@@ -392,36 +411,58 @@ fn factor_fixed<const KD: usize, M: Madd>(
             });
         }
         let mut lv = [0.0f64; KD];
-        for (v, cr) in lv.iter_mut().zip(&c) {
+        for (v, cr) in lv.iter_mut().zip(&cp[..KD]) {
             *v = cr / dj;
         }
         win[0] = dj;
         win[1..=KD].copy_from_slice(&lv);
-        // Column j + 1 (rows j+1..=j+1+KD) into registers; its last row is outside j's band.
+        // Column j + 1 (rows j+1..=j+1+KD) into registers; its last row is outside j's band
+        // (multiplier 0).
         let l0 = lv[0];
         let next = &win[w..2 * w];
-        let dn = M::nmadd(next[0], c[0], l0);
-        let mut cn = [0.0f64; KD];
-        for ((v, x), cr) in cn[..KD - 1].iter_mut().zip(&next[1..KD]).zip(&c[1..]) {
+        let dn = M::nmadd(next[0], cp[0], l0);
+        let mut cn = [0.0f64; P];
+        for ((v, x), cr) in cn[..KD].iter_mut().zip(&next[1..]).zip(&cp[1..=KD]) {
             *v = M::nmadd(*x, *cr, l0);
         }
-        cn[KD - 1] = next[KD];
-        // Columns j + d, d = 2..=KD, rows j+d..=j+KD, in memory.
+        // Columns j + d, d = 2..=KD, rows j+d..j+d+KD-1, in memory.
         for d in 2..=KD {
             let ld = lv[d - 1];
-            let col = &mut win[d * w..d * w + (KD + 1 - d)];
-            for (x, cr) in col.iter_mut().zip(&c[d - 1..]) {
+            let col = &mut win[d * w..d * w + KD];
+            for (x, cr) in col.iter_mut().zip(&cp[d - 1..d - 1 + KD]) {
                 *x = M::nmadd(*x, *cr, ld);
             }
         }
-        ratio = ratio.max(cm / dj.abs());
         dj = dn;
-        c = cn;
+        cp = cn;
+        raise_maxima::<KD>(src, &mut m, j + KD + 1);
     }
     l[cols * w] = dj;
-    l[cols * w + 1..cols * w + 1 + KD].copy_from_slice(&c);
+    l[cols * w + 1..cols * w + 1 + KD].copy_from_slice(&cp[..KD]);
+    // The pivot growth, off the pivot chain (max is exact: any order gives the same value).
+    for (mj, dcol) in m[..cols].iter().zip(l.chunks_exact(w)) {
+        ratio = ratio.max(mj / dcol[0].abs());
+    }
     *max_ratio = ratio;
-    Ok(cols)
+    m.truncate(n);
+    Ok(Some((l, m, cols)))
+}
+
+/// Raises the maxima `m` of the rows of column `k` of the band `src` (half-bandwidth `KD`)
+/// and of the column itself, as [`BandMatrix::row_col_max_abs`] does (a comparison instead of
+/// `f64::max`: the same values unless an entry is NaN, and then the factorisation fails).
+#[inline(always)]
+fn raise_maxima<const KD: usize>(src: &[f64], m: &mut [f64], k: usize) {
+    let w = KD + 1;
+    let col = &src[k * w..(k + 1) * w];
+    let mw = &mut m[k..k + w];
+    let mut cmax = 0.0f64;
+    for (mi, v) in mw.iter_mut().zip(col) {
+        let a = v.abs();
+        cmax = if a > cmax { a } else { cmax };
+        *mi = if a > *mi { a } else { *mi };
+    }
+    m[k] = if cmax > m[k] { cmax } else { m[k] };
 }
 
 /// The factors of [`BandMatrix::ldlt`].
