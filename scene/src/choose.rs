@@ -4,10 +4,11 @@
 //! The chooser works on a scene as a TOML table, like a sweep: it runs variants of the scene
 //! with `beam.law`, `resolution.elements` and `resolution.order` (and, for a closed-form column's
 //! critical load, `analysis.method`) set, and compares their results. It does not depend on the
-//! command line's output code. A path scene without `analysis.max_step` is chosen on the
-//! library's steps (`max_step` = `ContinuationOptions::default().ds_max`), not on a default
-//! trace's smooth ones (`crate::run::SMOOTH_ROTATION_STEP`: several times the points); when
-//! `T` is met the chosen scene is run once more as written, so the reported trace is smooth.
+//! command line's output code. Paths are compared at their own points (interpolated), so a path
+//! scene without `analysis.max_step` is chosen on a default trace's smooth steps
+//! (`crate::run::SMOOTH_ROTATION_STEP`): with the library's coarser steps the interpolation
+//! error alone (~1e-4 on the bonded cantilever at L/H = 20) kept the strip ladder from
+//! converging (`docs/tolerance.md`).
 //!
 //! # The rule
 //!
@@ -85,7 +86,6 @@
 
 use crate::run::{RunError, RunResult, TraceRecord};
 use crate::scene_file::SceneFile;
-use softbeam_bifurcation::continuation::ContinuationOptions;
 use softbeam_incremental::Discretisation;
 use softbeam_model::slab::slab_critical;
 use softbeam_model::LawKind;
@@ -603,59 +603,6 @@ pub fn choose(
     opts: &ChooseOptions,
 ) -> Result<Choice, ChooseError> {
     let start = Instant::now();
-    // Paths: the chooser's runs take the library's steps (`max_step` = its `ds_max`), not a
-    // default trace's smooth ones (several times the points, which the comparison at the
-    // path's own points does not need); a chosen scene that meets T is then run once more as
-    // the user wrote it, so the trace reported is smooth (the same equilibrium path and end
-    // point). An unmet tolerance's best attempt is reported with the library's steps.
-    let is_path = base
-        .get("analysis")
-        .and_then(|a| a.get("kind"))
-        .and_then(|k| k.as_str())
-        .is_some_and(|k| !k.trim().eq_ignore_ascii_case("critical"));
-    let has_step = base
-        .get("analysis")
-        .and_then(|a| a.get("max_step"))
-        .is_some();
-    if !is_path || has_step {
-        return choose_as_written(base, tolerance, opts, start);
-    }
-    let mut stepped = base.clone();
-    set(
-        &mut stepped,
-        "analysis",
-        "max_step",
-        toml::Value::Float(ContinuationOptions::default().ds_max),
-    );
-    let mut c = choose_as_written(&stepped, tolerance, opts, start)?;
-    if !c.met {
-        // The best attempt is not within T: not worth another run (at the strip's finest
-        // level it can be the most expensive run of all).
-        return Ok(c);
-    }
-    let mut smooth = c.scene.clone();
-    if let Some(toml::Value::Table(a)) = smooth.get_mut("analysis") {
-        a.remove("max_step");
-    }
-    // A smooth rerun that fails keeps the chooser's own run (and its scene, which gives it).
-    let rerun = SceneFile::from_table(&smooth)
-        .map_err(RunError::from)
-        .and_then(|sf| sf.plan().map_err(RunError::from)?.run());
-    if let Ok(r) = rerun {
-        c.result = r;
-        c.scene = smooth;
-    }
-    c.seconds = start.elapsed().as_secs_f64();
-    Ok(c)
-}
-
-/// [`choose`] on the scene's own step settings.
-fn choose_as_written(
-    base: &toml::Table,
-    tolerance: f64,
-    opts: &ChooseOptions,
-    start: Instant,
-) -> Result<Choice, ChooseError> {
     // The scene first (its errors name the key, `analysis.tolerance` included).
     let sf = SceneFile::from_table(base).map_err(RunError::from)?;
     let plan = sf.plan().map_err(RunError::from)?;
