@@ -18,14 +18,26 @@ use softbeam_model::LawKind;
 use std::hint::black_box;
 
 const STEPS: usize = 10;
+const TRACE_STEPS: usize = 50;
 
-fn bench(c: &mut Criterion) {
-    let mut g = c.benchmark_group("pinned_column_post_buckling");
+/// One group: the pinned column at `L/H = s`, `steps` PALC steps per run from the critical
+/// state onto mode 1 with `opts`, for each `N` in `sizes`; prints `{label}N = n: ... Newton
+/// iterations per point ...` once per `N` (parsed by `.ci/bench-tables`).
+fn group(
+    c: &mut Criterion,
+    name: &str,
+    label: &str,
+    s: f64,
+    sizes: &[usize],
+    steps: usize,
+    opts: ContinuationOptions,
+) {
+    let mut g = c.benchmark_group(name);
     g.sample_size(10);
-    for n in [50usize, 200, 1000, 5000] {
+    for &n in sizes {
         let scene = Scene::column(
             LawKind::Timoshenko,
-            20.0,
+            s,
             ColumnSupports::Pinned,
             Resolution {
                 elements: n,
@@ -35,10 +47,8 @@ fn bench(c: &mut Criterion) {
         let disc = Discretisation::new(&scene).expect("valid scene");
         let crit = fundamental_critical_state(&disc, 1).expect("critical state");
         let opts = ContinuationOptions {
-            ds0: 0.02,
-            ds_max: 0.1,
-            max_points: STEPS + 1,
-            ..Default::default()
+            max_points: steps + 1,
+            ..opts.clone()
         };
         let run = || {
             switch_from_critical(&disc, &crit, 1.0, opts.clone())
@@ -48,14 +58,14 @@ fn bench(c: &mut Criterion) {
         let br = run();
         let its: usize = br.points.iter().skip(1).map(|p| p.newton_iterations).sum();
         println!(
-            "N = {n}: {} unknowns, {} points, {:.2} Newton iterations per point, {} factorisations, stop: {}",
+            "{label}N = {n}: {} unknowns, {} points, {:.2} Newton iterations per point, {} factorisations, stop: {}",
             disc.ndof(),
             br.points.len() - 1,
             its as f64 / (br.points.len() - 1) as f64,
             br.stats.factorisations,
             br.stop
         );
-        g.throughput(Throughput::Elements(STEPS as u64));
+        g.throughput(Throughput::Elements(steps as u64));
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| black_box(run()))
         });
@@ -63,46 +73,33 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-const TRACE_STEPS: usize = 50;
+fn bench(c: &mut Criterion) {
+    let opts = ContinuationOptions {
+        ds0: 0.02,
+        ds_max: 0.1,
+        ..Default::default()
+    };
+    group(
+        c,
+        "pinned_column_post_buckling",
+        "",
+        20.0,
+        &[50, 200, 1000, 5000],
+        STEPS,
+        opts,
+    );
+}
 
 fn trace(c: &mut Criterion) {
-    let mut g = c.benchmark_group("pinned_column_trace");
-    g.sample_size(10);
-    for n in [200usize, 5000] {
-        let scene = Scene::column(
-            LawKind::Timoshenko,
-            10.0,
-            ColumnSupports::Pinned,
-            Resolution {
-                elements: n,
-                order: 2,
-            },
-        );
-        let disc = Discretisation::new(&scene).expect("valid scene");
-        let crit = fundamental_critical_state(&disc, 1).expect("critical state");
-        let opts = ContinuationOptions {
-            max_points: TRACE_STEPS + 1,
-            ..Default::default()
-        };
-        let run = || {
-            switch_from_critical(&disc, &crit, 1.0, opts.clone())
-                .expect("switch")
-                .run()
-        };
-        let br = run();
-        let its: usize = br.points.iter().skip(1).map(|p| p.newton_iterations).sum();
-        println!(
-            "trace N = {n}: {} points, {:.2} Newton iterations per point, {} factorisations",
-            br.points.len() - 1,
-            its as f64 / (br.points.len() - 1) as f64,
-            br.stats.factorisations
-        );
-        g.throughput(Throughput::Elements(TRACE_STEPS as u64));
-        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| black_box(run()))
-        });
-    }
-    g.finish();
+    group(
+        c,
+        "pinned_column_trace",
+        "trace ",
+        10.0,
+        &[200, 5000],
+        TRACE_STEPS,
+        ContinuationOptions::default(),
+    );
 }
 
 criterion_group!(benches, bench, trace);

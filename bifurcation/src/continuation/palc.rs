@@ -70,7 +70,7 @@ use super::{first_non_convex, BranchPoint, SpecialKind, SpecialPoint, StepFailur
 use softbeam_incremental::band::BandMatrix;
 use softbeam_incremental::linsolve::{Factor, SingularTangent};
 use softbeam_incremental::newton::{criterion, norm_inf, solve as newton_solve, NewtonOptions};
-use softbeam_incremental::{Discretisation, EvalError, Need, SolveError, Stats};
+use softbeam_incremental::{Discretisation, EvalError, Measures, Need, SolveError, Stats};
 use std::collections::VecDeque;
 use std::ops::ControlFlow;
 use thiserror::Error;
@@ -468,12 +468,20 @@ impl<'a> Continuation<'a> {
     /// One accepted step: fills `pending` (special points, then the new point) or sets `stop`.
     fn advance(&mut self) {
         let o = self.opts.clone();
-        let mut ds = self.ds.min(self.measure_bounded_step()).max(o.ds_min);
+        // The base's measures, once per step, only when a measure bound is set.
+        let base_measures = (o.max_rotation_step.is_finite() || o.max_load_step.is_finite())
+            .then(|| self.disc.measures(&self.base.u));
+        let mut ds = self.ds;
+        if let Some(m) = &base_measures {
+            ds = ds.min(self.measure_bounded_step(m)).max(o.ds_min);
+        }
         let (found, sol, angle) = loop {
             match self.correct_step(ds) {
                 Ok(sol) => {
-                    let (dphi, dload) = self.measure_change(&sol.st.u, sol.st.p);
-                    let over = (dphi / o.max_rotation_step).max(dload / o.max_load_step);
+                    let over = base_measures.as_ref().map_or(0.0, |m| {
+                        let (dphi, dload) = self.measure_change(m, &sol.st.u, sol.st.p);
+                        (dphi / o.max_rotation_step).max(dload / o.max_load_step)
+                    });
                     if over > 1.25 && ds > o.ds_min {
                         self.rejected += 1;
                         ds = (ds * 0.9 / over).max(o.ds_min);
@@ -557,10 +565,9 @@ impl<'a> Continuation<'a> {
         };
     }
 
-    /// Changes of the plotted measures from the base to `(u, p)`: the larger change of the
-    /// end-section rotations (rad) and `|dp| / p_ref`.
-    fn measure_change(&self, u: &[f64], p: f64) -> (f64, f64) {
-        let a = self.disc.measures(&self.base.u);
+    /// Changes of the plotted measures from the base (measures `a`) to `(u, p)`: the larger
+    /// change of the end-section rotations (rad) and `|dp| / p_ref`.
+    fn measure_change(&self, a: &Measures, u: &[f64], p: f64) -> (f64, f64) {
         let b = self.disc.measures(u);
         let dphi = (b.tip_rotation - a.tip_rotation)
             .abs()
@@ -572,11 +579,8 @@ impl<'a> Continuation<'a> {
     /// [`ContinuationOptions::max_rotation_step`] and [`ContinuationOptions::max_load_step`]:
     /// `min(max_rotation_step / |dphi/ds|, max_load_step / |dp/ds / p_ref|)`, the rotation
     /// rate by a forward difference along the tangent (`1e-6`, the measures are smooth).
-    fn measure_bounded_step(&self) -> f64 {
+    fn measure_bounded_step(&self, base: &Measures) -> f64 {
         let o = &self.opts;
-        if o.max_rotation_step.is_infinite() && o.max_load_step.is_infinite() {
-            return f64::INFINITY;
-        }
         const EPS: f64 = 1e-6;
         let t = &self.base.t;
         let probe: Vec<f64> = self
@@ -586,7 +590,7 @@ impl<'a> Continuation<'a> {
             .zip(&t.u)
             .map(|(a, d)| a + EPS * d)
             .collect();
-        let (dphi, _) = self.measure_change(&probe, self.base.p);
+        let (dphi, _) = self.measure_change(base, &probe, self.base.p);
         let rate_phi = dphi / EPS;
         let rate_load = t.p.abs() * self.metric.wp.sqrt();
         let bound = |limit: f64, rate: f64| {
