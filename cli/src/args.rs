@@ -59,6 +59,19 @@ pub fn parse_elements(s: &str) -> Result<usize, String> {
     }
 }
 
+/// Parses `--thickness-elements`: an integer in `1..=512`.
+pub fn parse_thickness_elements(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (1..=softbeam_incremental::strip_problem::MAX_THICKNESS_ELEMENTS).contains(&n) => {
+            Ok(n)
+        }
+        _ => Err(format!(
+            "`{s}`: thickness elements must be an integer in 1..={}",
+            softbeam_incremental::strip_problem::MAX_THICKNESS_ELEMENTS
+        )),
+    }
+}
+
 /// Parses `--order`: an integer in `1..=4`.
 pub fn parse_order(s: &str) -> Result<usize, String> {
     match s.trim().parse::<usize>() {
@@ -143,6 +156,10 @@ mod tests {
         assert!(parse_elements("0").is_err());
         assert!(parse_elements("1000001").is_err());
         assert_eq!(parse_order("3"), Ok(3));
+        assert_eq!(parse_thickness_elements("8"), Ok(8));
+        assert!(parse_thickness_elements("0").is_err());
+        assert!(parse_thickness_elements("513").is_err());
+        assert!(parse_thickness_elements("2.5").is_err());
         assert_eq!(parse_sample_every("4"), Ok(4));
         for bad in ["0", "-1", "x", "1000001"] {
             assert!(parse_sample_every(bad).is_err(), "{bad}");

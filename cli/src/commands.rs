@@ -77,8 +77,15 @@ pub fn critical(
     method: CriticalMethod,
     elements: Option<usize>,
     order: Option<usize>,
+    thickness_elements: Option<usize>,
     format: Format,
 ) -> CmdResult {
+    if thickness_elements.is_some() && model != Model::PlaneStrain {
+        return Err((
+            2,
+            "error: --thickness-elements applies only to --model plane-strain".into(),
+        ));
+    }
     let method = if model == Model::PlaneStrain {
         // The strip has no closed form: always the discretised column.
         CriticalMethod::Discrete
@@ -110,8 +117,9 @@ pub fn critical(
                 "critical load, {} elements of order {}",
                 res.elements, res.order
             );
-            crate::progress::with_spinner(&what, || {
-                critical::evaluate_discrete(model, bc, slenderness, mode, res)
+            crate::progress::with_spinner(&what, || match thickness_elements {
+                Some(ny) => critical::evaluate_plane_strain(bc, slenderness, mode, res, ny),
+                None => critical::evaluate_discrete(model, bc, slenderness, mode, res),
             })
             .map_err(|e| (e.exit_code(), format!("error: {e}")))?
         }

@@ -92,9 +92,14 @@ enum Command {
         /// Elements of the discrete column, 1..=100000 (1..=2000 for unshearable laws) (default 64; --method discrete only)
         #[arg(long, allow_hyphen_values = true, value_parser = args::parse_elements)]
         elements: Option<usize>,
-        /// Lagrange degree of shearable laws, 1..=4 (default 2; --method discrete only)
+        /// Lagrange degree of shearable laws, 1..=4 (default 2; --method discrete only;
+        /// plane-strain: 2..=4, Qk displacement with a P(k-1) pressure)
         #[arg(long, allow_hyphen_values = true, value_parser = args::parse_order)]
         order: Option<usize>,
+        /// plane-strain only: elements across the thickness, 1..=512 (default 4; even for
+        /// order 3)
+        #[arg(long, allow_hyphen_values = true, value_parser = args::parse_thickness_elements)]
+        thickness_elements: Option<usize>,
         /// Output format
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
@@ -229,14 +234,16 @@ fn dispatch(cli: Cli) -> Result<(), (u8, String)> {
             method,
             elements,
             order,
+            thickness_elements,
             format,
             tolerance,
         } => match (tolerance, model) {
             (Some(t), _) => {
-                if elements.is_some() || order.is_some() {
+                if elements.is_some() || order.is_some() || thickness_elements.is_some() {
                     return Err((
                         2,
-                        "error: --elements and --order are chosen by --tolerance: remove them"
+                        "error: --elements, --order and --thickness-elements are chosen by \
+                         --tolerance: remove them"
                             .into(),
                     ));
                 }
@@ -251,6 +258,7 @@ fn dispatch(cli: Cli) -> Result<(), (u8, String)> {
                 method,
                 elements,
                 order,
+                thickness_elements,
                 format,
             ),
         },

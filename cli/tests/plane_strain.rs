@@ -139,7 +139,8 @@ fn bad_plane_strain_input_exits_2_naming_the_key() {
         &with("elements = 10 ", "elements = 100000 "),
         "resolution.elements",
     );
-    assert_key_error(&with("order = 2 ", "order = 3 "), "resolution.order");
+    assert_key_error(&with("order = 2 ", "order = 5 "), "resolution.order");
+    assert_key_error(&with("order = 2 ", "order = 1 "), "resolution.order");
     assert_key_error(
         &with("right = \"free\"", "right = \"sliding\""),
         "supports.right",
@@ -202,11 +203,11 @@ fn grading_concentrates_elements_at_the_bonded_face() {
 }
 
 #[test]
-fn a_strip_critical_load_past_20_percent_compression_is_not_verified() {
-    // Between platens at L/H = 5 on 20 x 4 elements the search finds mode 3 at p = 1.30
-    // (stretch 0.78), the Q2/P1 element's spurious compressed-element instability, where the
-    // slab has 1.96 (stretch 0.72): the outcome must not say "ok". Mode 1 (stretch 0.93) is
-    // within 2e-4 of the slab and says "ok".
+fn a_strip_critical_load_past_the_elements_spurious_onset_is_not_verified() {
+    // Between platens at L/H = 5 on 20 x 4 (square) Q2 elements the search finds mode 3 at
+    // p = 1.48 (strain 0.236), the element's spurious compressed-element instability (onset
+    // 0.2375 measured, 0.2275 tabulated), where the slab has 1.96 (strain 0.28): the outcome
+    // must not say "ok". Mode 1 (strain 0.033) is within 2e-4 of the slab and says "ok".
     let run = |mode: &str| -> String {
         let o = bin(&[
             "critical",
@@ -231,6 +232,88 @@ fn a_strip_critical_load_past_20_percent_compression_is_not_verified() {
     assert!(m1.lines().last().unwrap().contains(",ok,"), "{m1}");
     let m3 = run("3");
     let last = m3.lines().last().unwrap();
-    assert!(last.contains("NOT verified: mode 3 at stretch 0.7"), "{m3}");
+    assert!(last.contains("NOT verified: mode 3 at strain 0.23"), "{m3}");
     assert!(!last.contains(",ok,"), "{m3}");
+}
+
+#[test]
+fn q4_strip_between_platens_meets_the_slab_to_1e_7() {
+    // Issue 10's 1e-7 at a named resolution: Q4 / P3 on 4 x 4 elements at L/H = 5 (mode 1)
+    // and 8 x 4 at L/H = 10 (mode 1), measured -1.29e-8 and -1.3e-11 (docs/slab.md has modes
+    // 1-3 at L/H = 2..20). The Newton floor of the strip (rtol 1e-10) is far below 1e-7, so
+    // the tolerance is the issue's own.
+    for (s, nx) in [("5", "4"), ("10", "8")] {
+        let v: serde_json::Value = serde_json::from_str(&ok_stdout(&[
+            "critical",
+            "--model",
+            "plane-strain",
+            "--bc",
+            "pinned",
+            "--slenderness",
+            s,
+            "--order",
+            "4",
+            "--elements",
+            nx,
+            "--thickness-elements",
+            "4",
+            "--format",
+            "json",
+        ]))
+        .unwrap();
+        let exact = slab_critical(Support::Pinned, s.parse().unwrap(), 1).unwrap();
+        let p = v["critical_load"].as_f64().unwrap();
+        assert!((p / exact.load - 1.0).abs() < 1e-7, "L/H {s}: {p} vs {}", exact.load);
+        assert_eq!(v["outcome"], "ok");
+    }
+}
+
+#[test]
+fn thickness_elements_flag_is_checked_and_named() {
+    let fails = |args: &[&str], needle: &str| {
+        let o = bin(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    };
+    let base = [
+        "critical",
+        "--bc",
+        "pinned",
+        "--slenderness",
+        "5",
+        "--method",
+        "discrete",
+    ];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        base.iter().chain(extra.iter()).cloned().collect()
+    };
+    fails(
+        &with(&["--model", "plane-strain", "--thickness-elements", "0"]),
+        "thickness",
+    );
+    fails(
+        &with(&["--model", "plane-strain", "--thickness-elements", "513"]),
+        "1..=512",
+    );
+    fails(
+        &with(&["--model", "timoshenko", "--thickness-elements", "4"]),
+        "--thickness-elements applies only to --model plane-strain",
+    );
+    // Order 3 needs an even number across (the midline is a node row).
+    fails(
+        &with(&[
+            "--model",
+            "plane-strain",
+            "--order",
+            "3",
+            "--thickness-elements",
+            "3",
+        ]),
+        "thickness_elements",
+    );
+    fails(
+        &with(&["--model", "plane-strain", "--order", "1"]),
+        "resolution.order",
+    );
 }

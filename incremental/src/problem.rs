@@ -153,6 +153,12 @@ pub trait DiscreteProblem: Send + Sync + Debug {
     /// The same problem at slenderness `s` (mesh, supports, loads and resolution kept): the
     /// factory the two-parameter curve rebuilds through.
     fn with_slenderness(&self, s: f64) -> Result<Discretisation, SceneError>;
+    /// The compressive strain `1 - a` (mid-span) past which the discretisation's own spurious
+    /// instabilities can appear, so that a critical point found beyond it is not verified;
+    /// `None` when there is no such limit (the beam elements).
+    fn spurious_onset_strain(&self) -> Option<f64> {
+        None
+    }
 
     /// The model's name as the command line spells it (the law's name for a beam).
     fn model_name(&self) -> &'static str;

@@ -9,8 +9,8 @@
 //! `Distributed` = dead load per reference length on the **upper face** `Y = +H/2`.
 //! Rollers, sliding clamps and point forces have no strip counterpart and are refused naming
 //! the field. `scene.law` is not used (the strip has no section law). Resolution: `elements`
-//! along the axis, [`StripResolution::thickness_elements`] across, `order` must be 2
-//! (Q2 displacement, discontinuous P1 pressure).
+//! along the axis, [`StripResolution::thickness_elements`] across, `order` the displacement
+//! degree `k = 2..=4` (Qk displacement, discontinuous P(k-1) pressure; `k ny` even).
 
 use crate::discretisation::{EvalError, Evaluation, Need};
 use crate::problem::{DiscreteProblem, Discretisation, Measures};
@@ -99,11 +99,19 @@ pub fn strip_config(scene: &Scene, res: &StripResolution) -> Result<StripConfig,
         };
         loads.push((k, l.fixed));
     }
-    if scene.resolution.order != 2 {
+    let order = scene.resolution.order;
+    if !(2..=crate::strip::element::MAX_ORDER).contains(&order) {
         return Err(SceneError::Invalid {
             field: "resolution.order".into(),
-            value: scene.resolution.order as f64,
-            range: "2 for the plane-strain strip (Q2 displacement, P1 pressure)",
+            value: order as f64,
+            range: "2..=4 for the plane-strain strip (Qk displacement, P(k-1) pressure)",
+        });
+    }
+    if (order * res.thickness_elements) % 2 != 0 {
+        return Err(SceneError::Invalid {
+            field: "resolution.thickness_elements".into(),
+            value: res.thickness_elements as f64,
+            range: "an even number for order 3 (the midline must be a node row)",
         });
     }
     Ok(StripConfig {
@@ -113,7 +121,7 @@ pub fn strip_config(scene: &Scene, res: &StripResolution) -> Result<StripConfig,
         loads,
         nx: scene.resolution.elements,
         ny: res.thickness_elements,
-        order: 2,
+        order,
         grading: res.grading,
     })
 }
@@ -152,31 +160,19 @@ impl StripProblem {
         self.res
     }
 
-    /// Element `e` along the axis and its local coordinate `xi in [-1, 1]` at `X / L = x`.
-    fn locate(&self, x: f64) -> (usize, f64) {
-        let (xs, _) = self.strip.node_coordinates();
-        let nx = (xs.len() - 1) / 2;
-        let x = x.clamp(0.0, 1.0);
-        let mut e = 0;
-        while e + 1 < nx && xs[2 * e + 2] < x {
-            e += 1;
-        }
-        let (xa, xb) = (xs[2 * e], xs[2 * e + 2]);
-        (e, 2.0 * (x - xa) / (xb - xa) - 1.0)
-    }
-
     /// Midline displacement, chord vector (bottom to top corner, current) and their
     /// derivatives w.r.t. `X / L`, at `X / L = x`.
     fn section(&self, u: &[f64], x: f64) -> ([f64; 2], [f64; 2], [f64; 2], [f64; 2]) {
         let (xs, ys) = self.strip.node_coordinates();
         let top = ys.len() - 1;
         let mid = top / 2;
-        let (e, xi) = self.locate(x);
-        let (n, dn) = crate::shape::lagrange(2, xi);
-        let jac = 2.0 / (xs[2 * e + 2] - xs[2 * e]);
+        let k = self.strip.order();
+        let (e, xi) = self.strip.locate(x);
+        let (n, dn) = crate::shape::lagrange(k, xi);
+        let jac = 2.0 / (xs[k * (e + 1)] - xs[k * e]);
         let (mut m, mut dm, mut c, mut dc) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
-        for i in 0..3 {
-            let col = 2 * e + i;
+        for i in 0..=k {
+            let col = k * e + i;
             let um = self.strip.node_displacement(u, col, mid);
             let ub = self.strip.node_displacement(u, col, 0);
             let ut = self.strip.node_displacement(u, col, top);
@@ -227,7 +223,7 @@ impl DiscreteProblem for StripProblem {
     // and step rejection see it once, under its own name, instead of twice and as a
     // "centreline tangent reversed".
     /// Midline point displacement and the rotation of the cross-section's chord (bottom to
-    /// top corner), quadratic along the axis like the mesh.
+    /// top corner), of the mesh's degree along the axis.
     fn field(&self, u: &[f64], x: f64) -> (f64, f64, f64) {
         let (m, _, c, _) = self.section(u, x);
         (m[0], m[1], (-c[0]).atan2(c[1]))
@@ -243,18 +239,19 @@ impl DiscreteProblem for StripProblem {
             end_shortening: m.end_shortening,
         }
     }
-    /// Midline section strains at the 3 Gauss points of every element along the axis:
+    /// Midline section strains at the `k + 1` Gauss points of every element along the axis:
     /// `x0' = (1 + u', v')` of the midline, `phi` the chord rotation,
     /// `a - 1 = u' cos phi + v' sin phi - 2 sin^2(phi/2)`, `gamma = v' cos phi - (1 + u') sin phi`,
     /// `kappa H = phi' / s` (`'` = `d / d(X/L)`). Exact for homogeneous states.
     fn strains(&self, u: &[f64]) -> Vec<(f64, Strain)> {
         let (xs, _) = self.strip.node_coordinates();
-        let nx = (xs.len() - 1) / 2;
+        let k = self.strip.order();
+        let nx = (xs.len() - 1) / k;
         let s = self.strip.slenderness();
-        let (gx, _) = crate::quadrature::gauss_legendre(3);
-        let mut out = Vec::with_capacity(3 * nx);
+        let (gx, _) = crate::quadrature::gauss_legendre(k + 1);
+        let mut out = Vec::with_capacity((k + 1) * nx);
         for e in 0..nx {
-            let (xa, xb) = (xs[2 * e], xs[2 * e + 2]);
+            let (xa, xb) = (xs[k * e], xs[k * (e + 1)]);
             for xi in &gx {
                 let x = xa + (xi + 1.0) * (xb - xa) / 2.0;
                 let (_, dm, c, dc) = self.section(u, x);
@@ -282,6 +279,9 @@ impl DiscreteProblem for StripProblem {
     }
     fn model_name(&self) -> &'static str {
         "plane-strain"
+    }
+    fn spurious_onset_strain(&self) -> Option<f64> {
+        Some(self.strip.spurious_onset_strain())
     }
 }
 

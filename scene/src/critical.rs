@@ -251,7 +251,10 @@ pub fn evaluate_discrete(
                     .into(),
             ))
         }
-        Model::PlaneStrain => return plane_strain_discrete(bc, slenderness, mode, resolution),
+        Model::PlaneStrain => {
+            let ny = softbeam_incremental::StripResolution::default().thickness_elements;
+            return plane_strain_discrete(bc, slenderness, mode, resolution, ny);
+        }
         Model::Law(k) => k,
     };
     let scene = Scene::column(kind, slenderness, bc, resolution);
@@ -260,16 +263,21 @@ pub fn evaluate_discrete(
     discrete_record(model, &d, bc, slenderness, mode, resolution)
 }
 
-/// The outcome of a strip critical point at mid-span stretch `a` (below
-/// [`softbeam_incremental::strip::SPURIOUS_ONSET_STRETCH`]: not verified, the element's own
-/// compressed-element instabilities can be what was found).
-pub fn strip_critical_note(mode: usize, a: f64) -> Option<String> {
-    let onset = softbeam_incremental::strip::SPURIOUS_ONSET_STRETCH;
-    (a < onset).then(|| {
+/// The outcome of a critical point at mid-span stretch `a` of a discretisation whose own
+/// spurious instabilities can appear past the compressive strain `onset`
+/// ([`softbeam_incremental::DiscreteProblem::spurious_onset_strain`]; the strip's depends on
+/// the element degree and shape, [`softbeam_incremental::strip::spurious_onset_strain`]):
+/// past it, not verified (the element's own compressed-element instability can be what was
+/// found). `None`: nothing to say.
+pub fn strip_critical_note(mode: usize, a: f64, onset: Option<f64>) -> Option<String> {
+    let onset = onset?;
+    (1.0 - a > onset).then(|| {
         format!(
-            "NOT verified: mode {mode} at stretch {a:.4} < {onset}: past 20% compression the \
-             Q2/P1 element's spurious compressed-element instabilities can be what was found \
-             (README, known limits)"
+            "NOT verified: mode {mode} at strain {:.4} > {onset:.3}: past it this mesh's \
+             elements have spurious compressed-element instabilities that can be what was \
+             found (README, known limits: elements longer along the axis than thick push it \
+             back)",
+            1.0 - a
         )
     })
 }
@@ -277,12 +285,24 @@ pub fn strip_critical_note(mode: usize, a: f64) -> Option<String> {
 /// The plane-strain strip column of `--bc` (issue 10): `pinned` = between two frictionless
 /// platens (the slab's own boundary conditions), `clamped` = bonded to two plates, the one at
 /// `X = L` moving axially, `cantilever` = bonded at `X = 0`, free at `X = L` under a uniform
-/// compressive dead traction; 4 Q2 elements across the thickness.
+/// compressive dead traction; `thickness_elements` across the thickness (`resolution.order`
+/// is the element degree, 2..=4).
+pub fn evaluate_plane_strain(
+    bc: Support,
+    slenderness: f64,
+    mode: u32,
+    resolution: Resolution,
+    thickness_elements: usize,
+) -> Result<Record, DiscreteError> {
+    plane_strain_discrete(bc, slenderness, mode, resolution, thickness_elements)
+}
+
 fn plane_strain_discrete(
     bc: Support,
     slenderness: f64,
     mode: u32,
     resolution: Resolution,
+    thickness_elements: usize,
 ) -> Result<Record, DiscreteError> {
     use softbeam_incremental::{End, Load, LoadKind, StripResolution, Support as EndSupport};
     let (left, right) = match bc {
@@ -301,8 +321,15 @@ fn plane_strain_discrete(
         })],
         resolution,
     };
-    let d = Discretisation::plane_strain(&scene, StripResolution::default())
-        .map_err(|e| DiscreteError::Input(format!("--elements/--order/--slenderness: {e}")))?;
+    let res = StripResolution {
+        thickness_elements,
+        ..StripResolution::default()
+    };
+    let d = Discretisation::plane_strain(&scene, res).map_err(|e| {
+        DiscreteError::Input(format!(
+            "--elements/--order/--thickness-elements/--slenderness: {e}"
+        ))
+    })?;
     discrete_record(Model::PlaneStrain, &d, bc, slenderness, mode, resolution)
 }
 
@@ -329,7 +356,13 @@ fn discrete_record(
                         finite(c.strain_mid),
                         finite(c.p),
                         (model == Model::PlaneStrain)
-                            .then(|| strip_critical_note(mode as usize, c.stretch_mid))
+                            .then(|| {
+                                strip_critical_note(
+                                    mode as usize,
+                                    c.stretch_mid,
+                                    d.spurious_onset_strain(),
+                                )
+                            })
                             .flatten()
                             .unwrap_or_else(|| "ok".to_string()),
                     ),

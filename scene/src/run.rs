@@ -500,7 +500,13 @@ impl Plan {
                 .iter()
                 .enumerate()
                 .filter(|(i, _)| *i + 1 >= mode as usize)
-                .find_map(|(i, c)| crate::critical::strip_critical_note(i + 1, c.stretch_mid))
+                .find_map(|(i, c)| {
+                    crate::critical::strip_critical_note(
+                        i + 1,
+                        c.stretch_mid,
+                        d.spurious_onset_strain(),
+                    )
+                })
             {
                 outcome = note;
             }

@@ -28,8 +28,8 @@
 //!
 //! [resolution]
 //! elements = 64        # along the axis (plane-strain default: 4 L/H, at least 8)
-//! order = 2            # plane-strain: must be 2
-//! # thickness_elements = 4   (plane-strain only: Q2 elements across, 1..=512)
+//! order = 2            # plane-strain: element degree 2..=4 (Qk / P(k-1)-disc)
+//! # thickness_elements = 4   (plane-strain only: elements across, 1..=512)
 //! # grading = 1.0            (plane-strain only: longest / shortest element along the axis,
 //! #                          #  graded towards bonded faces, 1..=1e4)
 //! ```
@@ -292,10 +292,10 @@ pub struct ResolutionSpec {
     /// Number of elements, `1..=100000` (`1..=2000` for unshearable laws; default 64).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub elements: Option<i64>,
-    /// Lagrange degree of shearable laws, `1..=4` (default 2); must be 2 for `plane-strain`.
+    /// Lagrange degree of shearable laws, `1..=4` (default 2); `2..=4` for `plane-strain` (the strip's element degree).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub order: Option<i64>,
-    /// `plane-strain` only: Q2 elements across the thickness, `1..=512` (default 4).
+    /// `plane-strain` only: elements across the thickness, `1..=512` (default 4).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thickness_elements: Option<i64>,
     /// `plane-strain` only: geometric grading of the elements along the axis towards bonded
@@ -1080,21 +1080,29 @@ impl SceneFile {
                 1,
                 MAX_ACROSS as i64,
             )? as usize;
-            if nx.saturating_mul(ny) > MAX_STRIP {
+            let order = r.order.unwrap_or(2);
+            let most = softbeam_incremental::strip::max_elements(order.clamp(2, 4) as usize);
+            if nx.saturating_mul(ny) > most {
                 return Err(invalid(
                     "resolution.thickness_elements",
                     ny,
                     format!(
-                        "elements x thickness_elements = {nx} x {ny} exceeds {MAX_STRIP} Q2 elements"
+                        "elements x thickness_elements = {nx} x {ny} exceeds {most} elements of order {order} ({MAX_STRIP} Q2, as many nodes for higher orders)"
                     ),
                 ));
             }
-            let order = r.order.unwrap_or(2);
-            if order != 2 {
+            if !(2..=4).contains(&order) {
                 return Err(invalid(
                     "resolution.order",
                     order,
-                    "must be 2 for beam.law = \"plane-strain\" (Q2 displacement, discontinuous P1 pressure)",
+                    "2..=4 for beam.law = \"plane-strain\" (Qk displacement, discontinuous P(k-1) pressure)",
+                ));
+            }
+            if (order as usize * ny) % 2 != 0 {
+                return Err(invalid(
+                    "resolution.thickness_elements",
+                    ny,
+                    "an even number for order = 3 (the midline must be a node row)",
                 ));
             }
             for (i, l) in self.loads.iter().enumerate() {

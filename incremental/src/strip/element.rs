@@ -1,4 +1,5 @@
-//! The Q2/P1-discontinuous element of the incompressible neo-Hookean strip.
+//! The Qk / P(k-1)-discontinuous elements (`k = 2, 3, 4`) of the incompressible neo-Hookean
+//! strip.
 //!
 //! Nondimensional Lagrangian density (units `mu`, lengths `/ L`, multiplied by `s = L / H` so
 //! that the element integral is an energy in `mu B H L`):
@@ -8,83 +9,156 @@
 //! Nominal stress `P = F - pi cof F` (`cof F = det F F^-T`); the second derivative of
 //! `det F` is `d2J[dF, DF] = dF11 DF22 + dF22 DF11 - dF12 DF21 - dF21 DF12`.
 //!
-//! Displacement: 9-node biquadratic Lagrange (local node `a = i + 3 k`, `i` along `X`, `k`
-//! across). Pressure: `pi = p0 + p1 xi + p2 eta` in the parent coordinates of the (rectangular)
-//! element, discontinuous between elements. Q2/P1-disc is inf-sup stable (Boffi, Brezzi,
-//! Fortin, *Mixed Finite Element Methods*, Springer 2013, Sec. 8.6.3) and locking-free;
-//! 3 x 3 Gauss points.
+//! Displacement: `(k + 1)^2`-node tensor Lagrange on equally spaced nodes (local node
+//! `a = i + (k + 1) j`, `i` along `X`, `j` across). Pressure: the complete polynomial of degree
+//! `k - 1` in the parent coordinates of the (rectangular) element, discontinuous between
+//! elements, in the Legendre basis `P_m(xi) P_n(eta)`, `m + n <= k - 1` (ordered by total
+//! degree, then by falling `m`: `1, xi, eta, P2(xi), xi eta, P2(eta), ...`), so the first
+//! coefficient is the element's mean pressure. `Qk / P(k-1)`-disc is inf-sup stable for
+//! `k >= 2` on rectangles (Boffi, Brezzi, Fortin, *Mixed Finite Element Methods*, Springer
+//! 2013, Sec. 8.6.3) and locking-free; `(k + 1) x (k + 1)` Gauss points. The critical loads of
+//! smooth problems converge as `h^(2k)`.
+//!
+//! Cost: `(k + 1)^2` Gauss points, each `O(n_u^2)` for the tangent, `n_u = 2 (k + 1)^2`.
 
 use crate::quadrature::gauss_legendre;
 use crate::shape;
 
-/// Local displacement dofs (9 nodes x 2).
-pub const NU: usize = 18;
-/// Local pressure dofs.
-pub const NP: usize = 3;
-/// All local dofs.
-pub const NL: usize = NU + NP;
+/// Highest displacement degree.
+pub const MAX_ORDER: usize = 4;
+/// Largest number of nodes per element (`(k + 1)^2` at `k = 4`).
+pub const MAX_NODES: usize = (MAX_ORDER + 1) * (MAX_ORDER + 1);
+/// Largest number of Gauss points per element.
+pub const MAX_GAUSS: usize = MAX_NODES;
+/// Largest number of local displacement dofs.
+pub const MAX_NU: usize = 2 * MAX_NODES;
+/// Largest number of local pressure dofs (`k (k + 1) / 2` at `k = 4`).
+pub const MAX_NP: usize = MAX_ORDER * (MAX_ORDER + 1) / 2;
+/// Largest number of local dofs.
+pub const MAX_NL: usize = MAX_NU + MAX_NP;
 
-/// Shape-function tables at the 3 x 3 Gauss points of the parent square `[-1, 1]^2`.
+/// Nodes of the degree-`k` element.
+pub const fn nodes(k: usize) -> usize {
+    (k + 1) * (k + 1)
+}
+/// Local displacement dofs.
+pub const fn nu(k: usize) -> usize {
+    2 * nodes(k)
+}
+/// Local pressure dofs.
+pub const fn np(k: usize) -> usize {
+    k * (k + 1) / 2
+}
+/// All local dofs.
+pub const fn nl(k: usize) -> usize {
+    nu(k) + np(k)
+}
+
+/// Legendre polynomial `P_m(x)`.
+fn legendre(m: usize, x: f64) -> f64 {
+    let (mut p0, mut p1) = (1.0, x);
+    if m == 0 {
+        return p0;
+    }
+    for j in 1..m {
+        let p2 = ((2 * j + 1) as f64 * x * p1 - j as f64 * p0) / (j + 1) as f64;
+        p0 = p1;
+        p1 = p2;
+    }
+    p1
+}
+
+/// The pressure basis of degree `k - 1` at `(xi, eta)`: `P_m(xi) P_n(eta)` in the order of the
+/// module documentation (the first `np(k)` entries are set).
+pub fn pressure_basis(k: usize, xi: f64, eta: f64) -> [f64; MAX_NP] {
+    let mut out = [0.0; MAX_NP];
+    let mut i = 0;
+    for d in 0..k {
+        for m in (0..=d).rev() {
+            out[i] = legendre(m, xi) * legendre(d - m, eta);
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Shape-function tables at the `(k + 1) x (k + 1)` Gauss points of the parent square
+/// `[-1, 1]^2`.
 #[derive(Debug, Clone)]
 pub struct Reference {
+    /// Displacement degree `k`.
+    pub order: usize,
     /// Gauss weights (product rule).
-    pub w: [f64; 9],
+    pub w: [f64; MAX_GAUSS],
     /// Parent coordinates of the points.
-    pub xi: [f64; 9],
+    pub xi: [f64; MAX_GAUSS],
     /// Parent coordinates of the points.
-    pub eta: [f64; 9],
+    pub eta: [f64; MAX_GAUSS],
     /// `N_a` at point `g`: `n[g][a]`.
-    pub n: [[f64; 9]; 9],
+    pub n: [[f64; MAX_NODES]; MAX_GAUSS],
     /// `dN_a / dxi`.
-    pub dxi: [[f64; 9]; 9],
+    pub dxi: [[f64; MAX_NODES]; MAX_GAUSS],
     /// `dN_a / deta`.
-    pub deta: [[f64; 9]; 9],
+    pub deta: [[f64; MAX_NODES]; MAX_GAUSS],
+    /// Pressure basis at point `g`.
+    pub psi: [[f64; MAX_NP]; MAX_GAUSS],
 }
 
 impl Reference {
-    /// Tables for the 3 x 3 Gauss rule.
-    pub fn new() -> Self {
-        let (x, w1) = gauss_legendre(3);
+    /// Tables of the degree-`k` element (`2 <= k <=` [`MAX_ORDER`]; the caller validates).
+    pub fn new(k: usize) -> Self {
+        let k = k.clamp(2, MAX_ORDER);
+        let (x, w1) = gauss_legendre(k + 1);
         let mut r = Self {
-            w: [0.0; 9],
-            xi: [0.0; 9],
-            eta: [0.0; 9],
-            n: [[0.0; 9]; 9],
-            dxi: [[0.0; 9]; 9],
-            deta: [[0.0; 9]; 9],
+            order: k,
+            w: [0.0; MAX_GAUSS],
+            xi: [0.0; MAX_GAUSS],
+            eta: [0.0; MAX_GAUSS],
+            n: [[0.0; MAX_NODES]; MAX_GAUSS],
+            dxi: [[0.0; MAX_NODES]; MAX_GAUSS],
+            deta: [[0.0; MAX_NODES]; MAX_GAUSS],
+            psi: [[0.0; MAX_NP]; MAX_GAUSS],
         };
-        for gk in 0..3 {
-            for gi in 0..3 {
-                let g = gi + 3 * gk;
+        let m = k + 1;
+        for gk in 0..m {
+            for gi in 0..m {
+                let g = gi + m * gk;
                 r.w[g] = w1[gi] * w1[gk];
                 r.xi[g] = x[gi];
                 r.eta[g] = x[gk];
-                let (nx, dx) = shape::lagrange(2, x[gi]);
-                let (ny, dy) = shape::lagrange(2, x[gk]);
-                for k in 0..3 {
-                    for i in 0..3 {
-                        let a = i + 3 * k;
-                        r.n[g][a] = nx[i] * ny[k];
-                        r.dxi[g][a] = dx[i] * ny[k];
-                        r.deta[g][a] = nx[i] * dy[k];
+                r.psi[g] = pressure_basis(k, x[gi], x[gk]);
+                let (nx, dx) = shape::lagrange(k, x[gi]);
+                let (ny, dy) = shape::lagrange(k, x[gk]);
+                for j in 0..m {
+                    for i in 0..m {
+                        let a = i + m * j;
+                        r.n[g][a] = nx[i] * ny[j];
+                        r.dxi[g][a] = dx[i] * ny[j];
+                        r.deta[g][a] = nx[i] * dy[j];
                     }
                 }
             }
         }
         r
     }
+
+    /// Number of Gauss points.
+    pub fn points(&self) -> usize {
+        nodes(self.order)
+    }
 }
 
 impl Default for Reference {
+    /// The Q2 element.
     fn default() -> Self {
-        Self::new()
+        Self::new(2)
     }
 }
 
 /// A Gauss point where `det F` is not positive (or not finite).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inverted {
-    /// Gauss point index (`0..9`).
+    /// Gauss point index.
     pub point: usize,
     /// `det F` there.
     pub det: f64,
@@ -101,12 +175,12 @@ pub struct Geometry {
     pub s: f64,
 }
 
-/// `F` at Gauss point `g` from the local displacements.
+/// `F` at Gauss point `g` from the local displacements (`2 (k + 1)^2` entries of `ue`).
 #[inline]
-fn deformation(r: &Reference, g: usize, geo: &Geometry, ue: &[f64; NU]) -> [f64; 4] {
+fn deformation(r: &Reference, g: usize, geo: &Geometry, ue: &[f64]) -> [f64; 4] {
     let (cx, cy) = (2.0 / geo.hx, 2.0 / geo.hy);
     let mut f = [1.0, 0.0, 0.0, 1.0];
-    for a in 0..9 {
+    for a in 0..nodes(r.order) {
         let gx = r.dxi[g][a] * cx;
         let gy = r.deta[g][a] * cy;
         let (ux, uy) = (ue[2 * a], ue[2 * a + 1]);
@@ -118,10 +192,10 @@ fn deformation(r: &Reference, g: usize, geo: &Geometry, ue: &[f64; NU]) -> [f64;
     f
 }
 
-/// `det F` at every Gauss point (for admissibility checks).
-pub fn determinants(r: &Reference, geo: &Geometry, ue: &[f64; NU]) -> [f64; 9] {
-    let mut d = [0.0; 9];
-    for (g, dg) in d.iter_mut().enumerate() {
+/// `det F` at every Gauss point (the first [`Reference::points`] entries).
+pub fn determinants(r: &Reference, geo: &Geometry, ue: &[f64]) -> [f64; MAX_GAUSS] {
+    let mut d = [0.0; MAX_GAUSS];
+    for (g, dg) in d.iter_mut().enumerate().take(r.points()) {
         let f = deformation(r, g, geo, ue);
         *dg = f[0] * f[3] - f[1] * f[2];
     }
@@ -130,9 +204,9 @@ pub fn determinants(r: &Reference, geo: &Geometry, ue: &[f64; NU]) -> [f64; 9] {
 
 /// The smallest principal stretch (smallest singular value of `F`) at the element's Gauss
 /// points: `sqrt` of the smaller eigenvalue of `C = F^T F`.
-pub fn min_principal_stretch(r: &Reference, geo: &Geometry, ue: &[f64; NU]) -> f64 {
+pub fn min_principal_stretch(r: &Reference, geo: &Geometry, ue: &[f64]) -> f64 {
     let mut m = f64::INFINITY;
-    for g in 0..9 {
+    for g in 0..r.points() {
         let f = deformation(r, g, geo, ue);
         let (c11, c12, c22) = (
             f[0] * f[0] + f[2] * f[2],
@@ -149,23 +223,44 @@ pub fn min_principal_stretch(r: &Reference, geo: &Geometry, ue: &[f64; NU]) -> f
     m
 }
 
-/// Element Lagrangian, gradient `ge` (length [`NL`]: 18 displacement then 3 pressure dofs)
-/// and Hessian `ke` (row-major `NL x NL`), each only if the slice is given.
+/// Element Lagrangian, gradient `ge` (length `nl(k)`: `nu(k)` displacement then `np(k)`
+/// pressure dofs) and Hessian `ke` (row-major `nl(k) x nl(k)`), each only if given; `ue` has
+/// `nu(k)` entries, `pe` the `np(k)` pressure coefficients.
 pub fn evaluate(
     r: &Reference,
     geo: &Geometry,
-    ue: &[f64; NU],
-    pe: &[f64; NP],
-    mut ge: Option<&mut [f64; NL]>,
-    mut ke: Option<&mut [f64; NL * NL]>,
+    ue: &[f64],
+    pe: &[f64],
+    ge: Option<&mut [f64]>,
+    ke: Option<&mut [f64]>,
 ) -> Result<f64, Inverted> {
+    match r.order {
+        2 => evaluate_k::<2>(r, geo, ue, pe, ge, ke),
+        3 => evaluate_k::<3>(r, geo, ue, pe, ge, ke),
+        _ => evaluate_k::<4>(r, geo, ue, pe, ge, ke),
+    }
+}
+
+/// [`evaluate`] for degree `K` (the loop bounds are constants).
+fn evaluate_k<const K: usize>(
+    r: &Reference,
+    geo: &Geometry,
+    ue: &[f64],
+    pe: &[f64],
+    mut ge: Option<&mut [f64]>,
+    mut ke: Option<&mut [f64]>,
+) -> Result<f64, Inverted> {
+    let nn = nodes(K);
+    let nu = nu(K);
+    let npr = np(K);
+    let nl = nl(K);
     let (cx, cy) = (2.0 / geo.hx, 2.0 / geo.hy);
     let jac = geo.hx * geo.hy / 4.0 * geo.s;
     let mut energy = 0.0;
-    let mut gx = [0.0; 9];
-    let mut gy = [0.0; 9];
-    for g in 0..9 {
-        for a in 0..9 {
+    let mut gx = [0.0; MAX_NODES];
+    let mut gy = [0.0; MAX_NODES];
+    for g in 0..nn {
+        for a in 0..nn {
             gx[a] = r.dxi[g][a] * cx;
             gy[a] = r.deta[g][a] * cy;
         }
@@ -174,8 +269,8 @@ pub fn evaluate(
         if !(det > 0.0 && det.is_finite()) {
             return Err(Inverted { point: g, det });
         }
-        let psi = [1.0, r.xi[g], r.eta[g]];
-        let pi = pe[0] + pe[1] * psi[1] + pe[2] * psi[2];
+        let psi = &r.psi[g];
+        let pi: f64 = (0..npr).map(|k| pe[k] * psi[k]).sum();
         let w = r.w[g] * jac;
         let ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] + f[3] * f[3];
         energy += w * (0.5 * (ff - 2.0) - pi * (det - 1.0));
@@ -188,39 +283,76 @@ pub fn evaluate(
                 f[2] - pi * cof[2],
                 f[3] - pi * cof[3],
             ];
-            for a in 0..9 {
+            for a in 0..nn {
                 ge[2 * a] += w * (p[0] * gx[a] + p[1] * gy[a]);
                 ge[2 * a + 1] += w * (p[2] * gx[a] + p[3] * gy[a]);
             }
-            for (k, ps) in psi.iter().enumerate() {
-                ge[NU + k] -= w * ps * (det - 1.0);
+            for k in 0..npr {
+                ge[nu + k] -= w * psi[k] * (det - 1.0);
             }
         }
         if let Some(ke) = ke.as_deref_mut() {
             let wp = w * pi;
-            for a in 0..9 {
-                for b in 0..9 {
+            for a in 0..nn {
+                for b in 0..nn {
                     let dot = w * (gx[a] * gx[b] + gy[a] * gy[b]);
                     // u_x(a) with u_y(b): -pi (dF11 DF22 - dF12 DF21).
                     let xy = -wp * (gx[a] * gy[b] - gy[a] * gx[b]);
-                    ke[(2 * a) * NL + 2 * b] += dot;
-                    ke[(2 * a + 1) * NL + 2 * b + 1] += dot;
-                    ke[(2 * a) * NL + 2 * b + 1] += xy;
-                    ke[(2 * b + 1) * NL + 2 * a] += xy;
+                    ke[(2 * a) * nl + 2 * b] += dot;
+                    ke[(2 * a + 1) * nl + 2 * b + 1] += dot;
+                    ke[(2 * a) * nl + 2 * b + 1] += xy;
+                    ke[(2 * b + 1) * nl + 2 * a] += xy;
                 }
                 // d/du of -(det - 1): -cof : dF.
                 let jx = cof[0] * gx[a] + cof[1] * gy[a];
                 let jy = cof[2] * gx[a] + cof[3] * gy[a];
-                for (k, ps) in psi.iter().enumerate() {
-                    let vx = -w * ps * jx;
-                    let vy = -w * ps * jy;
-                    ke[(2 * a) * NL + NU + k] += vx;
-                    ke[(NU + k) * NL + 2 * a] += vx;
-                    ke[(2 * a + 1) * NL + NU + k] += vy;
-                    ke[(NU + k) * NL + 2 * a + 1] += vy;
+                for k in 0..npr {
+                    let vx = -w * psi[k] * jx;
+                    let vy = -w * psi[k] * jy;
+                    ke[(2 * a) * nl + nu + k] += vx;
+                    ke[(nu + k) * nl + 2 * a] += vx;
+                    ke[(2 * a + 1) * nl + nu + k] += vy;
+                    ke[(nu + k) * nl + 2 * a + 1] += vy;
                 }
             }
         }
     }
     Ok(energy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pressure_basis_is_legendre_and_q2_keeps_its_layout() {
+        // k = 2: (1, xi, eta), the layout of the Q2 / P1 element's dofs.
+        let b = pressure_basis(2, 0.3, -0.7);
+        assert_eq!(&b[..3], &[1.0, 0.3, -0.7]);
+        // k = 3 adds P2(xi), xi eta, P2(eta); P2(x) = (3 x^2 - 1) / 2.
+        let b = pressure_basis(3, 0.3, -0.7);
+        let p2 = |x: f64| 1.5 * x * x - 0.5;
+        let want = [1.0, 0.3, -0.7, p2(0.3), 0.3 * -0.7, p2(-0.7)];
+        for (g, w) in b.iter().zip(want) {
+            assert!((g - w).abs() < 1e-15);
+        }
+        // P3(x) = (5 x^3 - 3 x) / 2 closes the k = 4 basis.
+        let b = pressure_basis(4, 0.3, -0.7);
+        assert!((b[9] - 0.5 * (5.0 * -0.343 + 2.1)).abs() < 1e-15);
+        assert_eq!(np(4), 10);
+    }
+
+    #[test]
+    fn gauss_rule_integrates_the_degree_2k_plus_1_tensor_polynomials() {
+        // (k + 1)-point Gauss is exact for degree 2k + 1 per direction: int xi^(2k) eta^(2k)
+        // over the square = (2 / (2k + 1))^2.
+        for k in 2..=MAX_ORDER {
+            let r = Reference::new(k);
+            let s: f64 = (0..r.points())
+                .map(|g| r.w[g] * r.xi[g].powi(2 * k as i32) * r.eta[g].powi(2 * k as i32))
+                .sum();
+            let e = (2.0 / (2 * k + 1) as f64).powi(2);
+            assert!((s - e).abs() < 1e-14, "k {k}: {s} vs {e}");
+        }
+    }
 }

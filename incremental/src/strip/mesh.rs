@@ -45,12 +45,15 @@ fn geometric(m: usize, g: f64) -> Vec<f64> {
     (0..m).map(|i| r.powi(i as i32)).collect()
 }
 
-/// Node coordinates of the quadratic mesh from element boundaries: boundaries and midpoints.
-pub fn quadratic_nodes(b: &[f64]) -> Vec<f64> {
-    let mut x = Vec::with_capacity(2 * b.len() - 1);
+/// Node coordinates of the degree-`k` Lagrange mesh from element boundaries: each boundary
+/// and `k - 1` equally spaced interior nodes per element (`k = 2`: the midpoints).
+pub fn lagrange_nodes(b: &[f64], k: usize) -> Vec<f64> {
+    let mut x = Vec::with_capacity(k * b.len().saturating_sub(1) + 1);
     for w in b.windows(2) {
         x.push(w[0]);
-        x.push(0.5 * (w[0] + w[1]));
+        for i in 1..k {
+            x.push(w[0] + (w[1] - w[0]) * i as f64 / k as f64);
+        }
     }
     if let Some(last) = b.last() {
         x.push(*last);

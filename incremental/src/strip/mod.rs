@@ -9,24 +9,27 @@
 //! end forces `F / (mu B H)`, couples `C / (mu B H^2)`, distributed loads `q L / (mu B H)`.
 //!
 //! # Formulation and inertia
-//! Q2 displacement (9-node) with a discontinuous P1 pressure (3 dofs per element) as an exact
-//! multiplier ([`element`]). Homogeneous states are therefore exact to round-off. The tangent is
+//! Qk displacement (`k = 2, 3, 4`; `(k + 1)^2` nodes) with a discontinuous P(k-1) pressure
+//! (`k (k + 1) / 2` dofs per element) as an exact multiplier ([`element`]); the default and
+//! the scenes' usual choice is Q2 / P1. Homogeneous states are therefore exact to round-off. The tangent is
 //! the symmetric saddle-point (KKT) matrix `[[K, B^T], [B, 0]]`; when `B` has full rank (it has:
-//! Q2/P1-disc is inf-sup stable and the lateral faces are free) its inertia is
+//! Qk/P(k-1)-disc is inf-sup stable and the lateral faces are free) its inertia is
 //! `In(Z^T K Z) + (n_p, n_p, 0)`, `Z` a basis of `ker B`, `n_p` = [`StripDiscretisation::constraint_count`].
 //! So the stability index (negative eigenvalues of the constrained second variation) is the
 //! number of negative `LDL^T` pivots minus `n_p`.
 //!
 //! # Numbering
 //! Dofs are numbered column by column along `X` (x-major, across the thickness inside a
-//! column); each element's three pressure dofs come right after the displacement dofs of its
+//! column); each element's pressure dofs come right after the displacement dofs of its
 //! last node column, and a face's plate dof (see [`FaceSupport`]) sits with its face column.
-//! The pressure dofs of an element are `(pi_0 - 1, pi_1, pi_2)` with
-//! `pi = pi_0 + pi_1 xi + pi_2 eta` (parent coordinates), so the zero vector is the stress-free
-//! reference state (`F = I`, `pi = 1`, `P = 0`).
+//! The pressure dofs of an element are `(pi_0 - 1, pi_1, pi_2, ...)` with
+//! `pi = pi_0 + pi_1 xi + pi_2 eta + ...` (Legendre basis in the parent coordinates, see
+//! [`element`]), so the zero vector is the stress-free reference state (`F = I`, `pi = 1`,
+//! `P = 0`).
 //! Every pressure dof is then eliminated after all displacement dofs it couples to, so its
 //! `LDL^T` pivot is the Schur complement `-b^T K^-1 b < 0` of a stable state and the unpivoted
-//! banded factorisation of [`crate::band`] applies. Half-bandwidth about `3 (4 ny + 2) + 3 ny`.
+//! banded factorisation of [`crate::band`] applies. Half-bandwidth about
+//! `(k + 1) 2 (k ny + 1) + n_p ny` (Q2: about `15 ny`).
 //!
 //! # Supports
 //! See [`FaceSupport`]. An end force on a `Bonded` or `Platen` face frees that face's axial
@@ -41,7 +44,7 @@ mod tests;
 use crate::band::BandMatrix;
 use crate::discretisation::{EvalError, Evaluation, Need};
 use crate::scene::End;
-use element::{Geometry, Reference, NL, NP, NU};
+use element::{Geometry, Reference, MAX_NL, MAX_NP, MAX_NU};
 use serde::{Deserialize, Serialize};
 use softbeam_model::LawLimit;
 use thiserror::Error;
@@ -50,19 +53,69 @@ use thiserror::Error;
 pub const MAX_ALONG: usize = 20_000;
 /// Largest number of elements across the thickness.
 pub const MAX_ACROSS: usize = 512;
-/// Largest total number of elements `nx * ny`.
+/// Largest total number of Q2 elements `nx * ny`.
 pub const MAX_ELEMENTS: usize = 1_000_000;
+
+/// Largest total number of elements of degree `k`: as many nodes as [`MAX_ELEMENTS`] Q2
+/// elements (`4 MAX_ELEMENTS / k^2`).
+pub const fn max_elements(k: usize) -> usize {
+    if k < 2 {
+        MAX_ELEMENTS
+    } else {
+        4 * MAX_ELEMENTS / (k * k)
+    }
+}
 /// Admissible slenderness `L / H`.
 pub const SLENDERNESS_RANGE: (f64, f64) = (1e-2, 1e4);
-/// The stretch below which the Q2 / P1-disc element's spurious compressed-element
-/// instabilities (mesh-scale modes that do not converge with refinement, a known weakness of
-/// mixed elements that satisfy `det F = 1` only weakly) appear in homogeneous compression:
-/// the stability index rises at a compressive strain of about 0.236 on square elements and
-/// 0.2 on elements twice as long as thick, on every mesh size (README, known limits). E.g.
-/// between platens at `L/H = 5`, 20 x 4 elements, the search finds a critical load
-/// `p = 1.30` for mode 3 (stretch 0.78) where the slab has `1.96` (stretch 0.72). A strip
-/// critical point whose mid-span stretch is below this is reported as not verified.
-pub const SPURIOUS_ONSET_STRETCH: f64 = 0.8;
+/// Measured onsets of the Qk / P(k-1)-disc elements' spurious compressed-element
+/// instabilities (element-scale modes that do not converge with refinement, a known weakness
+/// of mixed elements that satisfy `det F = 1` only weakly): `(aspect hx / hy, [onset strain
+/// for k = 2, 3, 4])`, the compressive strain `1 - a` of the platen column's homogeneous
+/// compression at which its stability index first exceeds the number of slab modes below
+/// that strain, scanned in steps of 0.0025, the smallest over the meshes measured, less 0.01
+/// (the spread between meshes of one aspect was at most 0.0025). `None`: none up to 0.45
+/// (Biot's surface instability of the half-space is at 0.456). The onset does not depend on
+/// the mesh size or `L/H` (element-scale modes; `L/H = 5` and 10, `ny = 2, 4, 8`): it depends
+/// on the degree and the shape, not monotonically (lowest near aspect 0.5-1). Elements long
+/// along the axis push it back; higher degrees bring it forward. (Very coarse meshes show an
+/// earlier index rise that is the slab's own mode resolved more than 2% off, e.g. Q2 on 3 x 2
+/// elements at `L/H = 5`: not a spurious mode, and not in the table.) Measured by `strip::tests::explore_onset` (ignored; release, 2026-12-17).
+/// E.g. Q2 between platens at `L/H = 5` on 20 x 4 elements (square) finds a critical load
+/// `p = 1.30` for mode 3 (strain 0.22) where the slab has `1.96` (strain 0.28).
+pub const SPURIOUS_ONSET: [(f64, [Option<f64>; 3]); 7] = [
+    (0.125, [Some(0.3525), Some(0.33), Some(0.2925)]),
+    (0.25, [Some(0.30), Some(0.2425), Some(0.235)]),
+    (0.5, [Some(0.1975), Some(0.20), Some(0.19)]),
+    (1.0, [Some(0.2275), Some(0.1625), Some(0.1375)]),
+    (2.0, [Some(0.3175), Some(0.2275), Some(0.1825)]),
+    (4.0, [Some(0.3725), Some(0.33), Some(0.275)]),
+    (8.0, [None, Some(0.415), Some(0.3775)]),
+];
+
+/// The strain past which Qk elements of aspect `hx / hy = aspect` may have spurious modes
+/// ([`SPURIOUS_ONSET`]): between two tabulated aspects, the smaller of their onsets; below
+/// the smallest tabulated aspect, its onset less 0.05 (not measured there); beyond the
+/// largest, its onset (0.45 where none was found).
+pub fn spurious_onset_strain(order: usize, aspect: f64) -> f64 {
+    let k = order.clamp(2, element::MAX_ORDER) - 2;
+    // An aspect within round-off of a tabulated one is that one (`hx` comes from a sum).
+    let aspect = aspect * (1.0 + 1e-9);
+    let at = |i: usize| SPURIOUS_ONSET[i].1[k].unwrap_or(0.45);
+    let n = SPURIOUS_ONSET.len();
+    if !(aspect >= SPURIOUS_ONSET[0].0) {
+        return at(0) - 0.05;
+    }
+    for i in 0..n - 1 {
+        if aspect <= SPURIOUS_ONSET[i + 1].0 {
+            return if aspect - SPURIOUS_ONSET[i].0 <= 2e-9 * aspect {
+                at(i)
+            } else {
+                at(i).min(at(i + 1))
+            };
+        }
+    }
+    at(n - 1)
+}
 
 /// Largest grading ratio.
 pub const MAX_GRADING: f64 = 1e4;
@@ -147,7 +200,8 @@ pub struct StripConfig {
     pub nx: usize,
     /// Elements across the thickness.
     pub ny: usize,
-    /// Displacement polynomial degree (only 2: Q2/P1-disc).
+    /// Displacement polynomial degree `k`, 2..=4 (Qk / P(k-1)-disc; `k ny` must be even so
+    /// that the midline is a node row).
     pub order: usize,
     /// Geometric grading towards bonded faces: longest / shortest element length (>= 1).
     pub grading: f64,
@@ -254,13 +308,15 @@ type DofMap = Vec<(usize, f64)>;
 
 #[derive(Debug, Clone)]
 struct Elem {
-    /// Global node indices, local `a = i + 3 k`.
-    nodes: [usize; 9],
-    /// Global pressure dofs.
-    pdofs: [usize; NP],
+    /// Global node indices (local `a = i + (k + 1) j`) from `conn[first_node..]`.
+    first_node: usize,
+    /// Global pressure dofs from `pconn[first_pressure..]`.
+    first_pressure: usize,
     geo: Geometry,
-    /// Lower-left corner `(X, Y) / L`.
+    /// Left end `X / L`.
     x0: f64,
+    /// Row across the thickness (`0..ny`, from the bottom face).
+    row: usize,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -275,10 +331,14 @@ struct LoadSet {
 #[derive(Debug, Clone)]
 pub struct StripDiscretisation {
     config: StripConfig,
-    /// Node columns `X / L` (`2 nx + 1`).
+    /// Node columns `X / L` (`k nx + 1`).
     xs: Vec<f64>,
-    /// Node rows `Y / L` (`2 ny + 1`), from `-1/(2s)` to `1/(2s)`.
+    /// Node rows `Y / L` (`k ny + 1`), from `-1/(2s)` to `1/(2s)`.
     ys: Vec<f64>,
+    /// Element node lists, `(k + 1)^2` per element.
+    conn: Vec<usize>,
+    /// Element pressure dofs, `k (k + 1) / 2` per element.
+    pconn: Vec<usize>,
     node_map: Vec<[DofMap; 2]>,
     node_offset: Vec<[f64; 2]>,
     elements: Vec<Elem>,
@@ -342,8 +402,15 @@ impl StripDiscretisation {
         )?;
         let nx = check_count("nx (elements along)", c.nx, 1, MAX_ALONG)?;
         let ny = check_count("ny (thickness elements)", c.ny, 1, MAX_ACROSS)?;
-        check_count("nx * ny", nx.saturating_mul(ny), 1, MAX_ELEMENTS)?;
-        check_count("order", c.order, 2, 2)?;
+        let k = check_count("order", c.order, 2, element::MAX_ORDER)?;
+        check_count("nx * ny", nx.saturating_mul(ny), 1, max_elements(k))?;
+        if (k * ny) % 2 != 0 {
+            return Err(StripError::OutOfRange {
+                name: "ny (thickness elements)",
+                value: ny as f64,
+                range: format!("an even number for order {k} (the midline must be a node row)"),
+            });
+        }
         check_range("grading", c.grading, 1.0, MAX_GRADING)?;
         for (i, a) in angles.iter().enumerate() {
             let name = if i == 0 {
@@ -417,11 +484,12 @@ impl StripDiscretisation {
             c.right == FaceSupport::Bonded,
         );
         let xb = mesh::boundaries(nx, c.grading, graded.0, graded.1);
-        let xs = mesh::quadratic_nodes(&xb);
-        let ys: Vec<f64> = (0..=2 * ny)
-            .map(|j| (j as f64 / (2 * ny) as f64 - 0.5) / s)
+        let xs = mesh::lagrange_nodes(&xb, k);
+        let ys: Vec<f64> = (0..=k * ny)
+            .map(|j| (j as f64 / (k * ny) as f64 - 0.5) / s)
             .collect();
-        let (ncol, nrow) = (2 * nx + 1, 2 * ny + 1);
+        let (ncol, nrow) = (k * nx + 1, k * ny + 1);
+        let (nn, npe) = (element::nodes(k), element::np(k));
         let node = |col: usize, row: usize| col * nrow + row;
         let mut node_map: Vec<[DofMap; 2]> = vec![[Vec::new(), Vec::new()]; ncol * nrow];
         let mut node_offset = vec![[0.0; 2]; ncol * nrow];
@@ -436,7 +504,7 @@ impl StripDiscretisation {
             Some(ncol - 1)
         };
         let mut next = 0usize;
-        let mut pdof = vec![[0usize; NP]; nx * ny];
+        let mut pconn = vec![0usize; npe * nx * ny];
         for col in 0..ncol {
             let face = if col == 0 {
                 Some((0usize, c.left))
@@ -455,7 +523,7 @@ impl StripDiscretisation {
             };
             for (row, &y) in ys.iter().enumerate() {
                 let n = node(col, row);
-                let midline = row == ny;
+                let midline = 2 * row == k * ny;
                 match face {
                     None | Some((_, FaceSupport::Free)) => {
                         node_map[n] = [vec![(next, 1.0)], vec![(next + 1, 1.0)]];
@@ -502,10 +570,11 @@ impl StripDiscretisation {
                 }
             }
             // Pressure dofs of the elements whose last node column this is.
-            if col >= 2 && col % 2 == 0 {
-                let e = col / 2 - 1;
+            if col >= k && col % k == 0 {
+                let e = col / k - 1;
                 for r in 0..ny {
-                    for slot in pdof[e * ny + r].iter_mut() {
+                    let first = (e * ny + r) * npe;
+                    for slot in pconn[first..first + npe].iter_mut() {
                         *slot = next;
                         next += 1;
                     }
@@ -514,19 +583,21 @@ impl StripDiscretisation {
         }
         let ndof = next;
         let mut elements = Vec::with_capacity(nx * ny);
+        let mut conn = Vec::with_capacity(nn * nx * ny);
         let mut kd = 0usize;
         for e in 0..nx {
             for r in 0..ny {
-                let mut nodes = [0usize; 9];
-                for k in 0..3 {
-                    for i in 0..3 {
-                        nodes[i + 3 * k] = node(2 * e + i, 2 * r + k);
+                let first_node = conn.len();
+                for j in 0..=k {
+                    for i in 0..=k {
+                        conn.push(node(k * e + i, k * r + j));
                     }
                 }
-                let pd = pdof[e * ny + r];
+                let first_pressure = (e * ny + r) * npe;
+                let pd = &pconn[first_pressure..first_pressure + npe];
                 let mut lo = usize::MAX;
                 let mut hi = 0usize;
-                for g in nodes
+                for g in conn[first_node..]
                     .iter()
                     .flat_map(|&n| node_map[n].iter().flatten().map(|(g, _)| *g))
                     .chain(pd.iter().cloned())
@@ -536,14 +607,15 @@ impl StripDiscretisation {
                 }
                 kd = kd.max(hi.saturating_sub(lo));
                 elements.push(Elem {
-                    nodes,
-                    pdofs: pd,
+                    first_node,
+                    first_pressure,
                     geo: Geometry {
                         hx: xb[e + 1] - xb[e],
                         hy: 1.0 / (s * ny as f64),
                         s,
                     },
                     x0: xb[e],
+                    row: r,
                 });
             }
         }
@@ -551,13 +623,15 @@ impl StripDiscretisation {
             config: c.clone(),
             xs,
             ys,
+            conn,
+            pconn,
             node_map,
             node_offset,
             elements,
-            reference: Reference::new(),
+            reference: Reference::new(k),
             ndof,
             kd,
-            np: NP * nx * ny,
+            np: npe * nx * ny,
             fixed: LoadSet::default(),
             scaled: LoadSet::default(),
         };
@@ -624,12 +698,25 @@ impl StripDiscretisation {
     }
 
     /// Global pressure dofs of every element (element `e * ny + r`, `r` across).
-    pub fn pressure_dofs(&self) -> impl Iterator<Item = [usize; NP]> + '_ {
-        self.elements.iter().map(|e| e.pdofs)
+    pub fn pressure_dofs(&self) -> impl Iterator<Item = &[usize]> + '_ {
+        self.pconn.chunks(element::np(self.config.order))
+    }
+
+    /// The displacement degree `k` of the elements.
+    pub fn order(&self) -> usize {
+        self.config.order
+    }
+
+    fn nodes_of(&self, el: &Elem) -> &[usize] {
+        &self.conn[el.first_node..el.first_node + element::nodes(self.config.order)]
+    }
+
+    fn pdofs_of(&self, el: &Elem) -> &[usize] {
+        &self.pconn[el.first_pressure..el.first_pressure + element::np(self.config.order)]
     }
 
     fn node_index(&self, col: usize, row: usize) -> usize {
-        col * (2 * self.config.ny + 1) + row
+        col * self.ys.len() + row
     }
 
     /// Displacement `/ L` of node `(col, row)` in state `u`.
@@ -699,28 +786,30 @@ impl StripDiscretisation {
         for el in &self.elements {
             let (hx, hy) = (el.geo.hx, el.geo.hy);
             let xc = el.x0 + hx / 2.0;
-            let yc = self.ys[0] + hy * (self.row_of(el) as f64 + 0.5);
+            let yc = self.ys[0] + hy * (el.row as f64 + 0.5);
             let p0 = pressure(xc, yc);
-            u[el.pdofs[0]] = p0 - 1.0;
-            u[el.pdofs[1]] = 0.5 * (pressure(xc + hx / 2.0, yc) - pressure(xc - hx / 2.0, yc));
-            u[el.pdofs[2]] = 0.5 * (pressure(xc, yc + hy / 2.0) - pressure(xc, yc - hy / 2.0));
+            // Constant and linear Legendre coefficients; the higher ones stay 0.
+            let pd = self.pdofs_of(el);
+            u[pd[0]] = p0 - 1.0;
+            u[pd[1]] = 0.5 * (pressure(xc + hx / 2.0, yc) - pressure(xc - hx / 2.0, yc));
+            u[pd[2]] = 0.5 * (pressure(xc, yc + hy / 2.0) - pressure(xc, yc - hy / 2.0));
         }
         u
     }
 
-    fn row_of(&self, el: &Elem) -> usize {
-        (el.nodes[0] % (2 * self.config.ny + 1)) / 2
-    }
-
-    fn gather(&self, el: &Elem, u: &[f64]) -> ([f64; NU], [f64; NP]) {
-        let mut ue = [0.0; NU];
-        for (a, &n) in el.nodes.iter().enumerate() {
+    fn gather(&self, el: &Elem, u: &[f64]) -> ([f64; MAX_NU], [f64; MAX_NP]) {
+        let mut ue = [0.0; MAX_NU];
+        for (a, &n) in self.nodes_of(el).iter().enumerate() {
             let d = self.nodal(u, n);
             ue[2 * a] = d[0];
             ue[2 * a + 1] = d[1];
         }
         // The first pressure dof is `pi - 1`: the zero vector is the stress-free reference.
-        let pe = [1.0 + u[el.pdofs[0]], u[el.pdofs[1]], u[el.pdofs[2]]];
+        let mut pe = [0.0; MAX_NP];
+        for (slot, &g) in pe.iter_mut().zip(self.pdofs_of(el)) {
+            *slot = u[g];
+        }
+        pe[0] += 1.0;
         (ue, pe)
     }
 
@@ -752,8 +841,13 @@ impl StripDiscretisation {
             Vec::new()
         };
         let mut energy = 0.0;
-        let mut ge = [0.0; NL];
-        let mut ke = [0.0; NL * NL];
+        let order = self.config.order;
+        let (nu, nl) = (element::nu(order), element::nl(order));
+        let mut ge_buf = [0.0; MAX_NL];
+        let mut ke_buf = vec![0.0; MAX_NL * MAX_NL];
+        let ge = &mut ge_buf[..nl];
+        let ke = &mut ke_buf[..nl * nl];
+        let mut pmap = [(0usize, 1.0f64); MAX_NP];
         for (ie, el) in self.elements.iter().enumerate() {
             let (ue, pe) = self.gather(el, u);
             ge.iter_mut().for_each(|v| *v = 0.0);
@@ -765,17 +859,19 @@ impl StripDiscretisation {
                 &el.geo,
                 &ue,
                 &pe,
-                need.residual.then_some(&mut ge),
-                need.tangent.then_some(&mut ke),
+                need.residual.then_some(&mut *ge),
+                need.tangent.then_some(&mut *ke),
             )
             .map_err(|inv| self.limit(ie, el, inv.point, inv.det))?;
-            let pmap: [(usize, f64); NP] =
-                [(el.pdofs[0], 1.0), (el.pdofs[1], 1.0), (el.pdofs[2], 1.0)];
+            for (slot, &g) in pmap.iter_mut().zip(self.pdofs_of(el)) {
+                slot.0 = g;
+            }
+            let nodes = self.nodes_of(el);
             let map_of = |l: usize| -> &[(usize, f64)] {
-                if l < NU {
-                    &self.node_map[el.nodes[l / 2]][l % 2]
+                if l < nu {
+                    &self.node_map[nodes[l / 2]][l % 2]
                 } else {
-                    std::slice::from_ref(&pmap[l - NU])
+                    std::slice::from_ref(&pmap[l - nu])
                 }
             };
             if need.residual {
@@ -786,10 +882,10 @@ impl StripDiscretisation {
                 }
             }
             if let Some(k) = k.as_mut() {
-                for l1 in 0..NL {
+                for l1 in 0..nl {
                     let m1 = map_of(l1);
-                    for l2 in 0..NL {
-                        let v = ke[l1 * NL + l2];
+                    for l2 in 0..nl {
+                        let v = ke[l1 * nl + l2];
                         if v == 0.0 {
                             continue;
                         }
@@ -848,9 +944,20 @@ impl StripDiscretisation {
             .max(f64::MIN_POSITIVE)
     }
 
+    /// The compressive strain past which this mesh's elements may have spurious
+    /// compressed-element modes: [`spurious_onset_strain`] at the degree and the smallest
+    /// element aspect `hx / hy` of the mesh.
+    pub fn spurious_onset_strain(&self) -> f64 {
+        let aspect = self
+            .elements
+            .iter()
+            .map(|e| e.geo.hx / e.geo.hy)
+            .fold(f64::INFINITY, f64::min);
+        spurious_onset_strain(self.config.order, aspect)
+    }
+
     /// The smallest principal stretch of `F` over every Gauss point of the mesh (1 in the
-    /// reference state; below [`SPURIOUS_ONSET_STRETCH`] the Q2 / P1-disc element's own
-    /// compressed-element instabilities can appear, see there).
+    /// reference state; compare [`Self::spurious_onset_strain`]).
     pub fn min_principal_stretch(&self, u: &[f64]) -> f64 {
         self.elements
             .iter()
@@ -874,25 +981,33 @@ impl StripDiscretisation {
             let (ue, _) = self.gather(el, u_new);
             element::determinants(&self.reference, &el.geo, &ue)
                 .iter()
+                .take(self.reference.points())
                 .all(|d| *d > 0.0 && d.is_finite())
         })
     }
 
-    /// Midline displacement at `X / L = x` (1-D quadratic interpolation along the midline row).
-    fn midline(&self, u: &[f64], x: f64) -> [f64; 2] {
+    /// Element `e` along the axis and its parent coordinate `xi in [-1, 1]` at `X / L = x`.
+    pub fn locate(&self, x: f64) -> (usize, f64) {
+        let k = self.config.order;
         let x = x.clamp(0.0, 1.0);
-        let nx = self.config.nx;
-        let ny = self.config.ny;
         let mut e = 0;
-        while e + 1 < nx && self.xs[2 * e + 2] < x {
+        while e + 1 < self.config.nx && self.xs[k * (e + 1)] < x {
             e += 1;
         }
-        let (xa, xb) = (self.xs[2 * e], self.xs[2 * e + 2]);
-        let xi = 2.0 * (x - xa) / (xb - xa) - 1.0;
-        let (n, _) = crate::shape::lagrange(2, xi);
+        let (xa, xb) = (self.xs[k * e], self.xs[k * (e + 1)]);
+        (e, 2.0 * (x - xa) / (xb - xa) - 1.0)
+    }
+
+    /// Midline displacement at `X / L = x` (1-D Lagrange interpolation of degree `k` along the
+    /// midline row).
+    fn midline(&self, u: &[f64], x: f64) -> [f64; 2] {
+        let k = self.config.order;
+        let mid = (self.ys.len() - 1) / 2;
+        let (e, xi) = self.locate(x);
+        let (n, _) = crate::shape::lagrange(k, xi);
         let mut out = [0.0; 2];
         for (i, ni) in n.iter().enumerate() {
-            let d = self.node_displacement(u, 2 * e + i, ny);
+            let d = self.node_displacement(u, k * e + i, mid);
             out[0] += ni * d[0];
             out[1] += ni * d[1];
         }
@@ -928,8 +1043,17 @@ impl StripDiscretisation {
         let nrow = self.ys.len();
         let ncol = self.xs.len();
         let last = ncol - 1;
-        // Simpson weights of the 1-D quadratic element on its 3 nodes: h (1, 4, 1) / 6.
-        let simpson = [1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0];
+        // Nodal weights int N_a / h of the 1-D Lagrange element of degree k on its k + 1 nodes
+        // (Simpson's h (1, 4, 1) / 6 at k = 2); (k + 1)-point Gauss is exact.
+        let k = self.config.order;
+        let (gx, gw) = crate::quadrature::gauss_legendre(k + 1);
+        let mut simpson = vec![0.0; k + 1];
+        for (xi, w) in gx.iter().zip(&gw) {
+            let (n, _) = crate::shape::lagrange(k, *xi);
+            for (a, na) in n.iter().enumerate() {
+                simpson[a] += 0.5 * w * na;
+            }
+        }
         let hy = 1.0 / (s * self.config.ny as f64);
         for (load, fx) in &self.config.loads {
             if *fx != fixed {
@@ -940,47 +1064,47 @@ impl StripDiscretisation {
                     // Uniform traction F / H over the face: nodal s F int N dY.
                     let col = if end == End::Left { 0 } else { last };
                     for r in 0..self.config.ny {
-                        for (k, wk) in simpson.iter().enumerate() {
-                            let n = col * nrow + 2 * r + k;
-                            f[n][0] += s * force[0] * wk * hy;
-                            f[n][1] += s * force[1] * wk * hy;
+                        for (j, wj) in simpson.iter().enumerate() {
+                            let n = col * nrow + k * r + j;
+                            f[n][0] += s * force[0] * wj * hy;
+                            f[n][1] += s * force[1] * wj * hy;
                         }
                     }
                 }
                 StripLoad::EndCouple { end, couple } => {
                     // t_X = -12 C Y / H^3: nodal -12 C s^2 int Y N dY (Y / L); exact by
-                    // 3-point Gauss (cubic integrand).
+                    // (k + 1)-point Gauss (integrand of degree k + 1).
                     let col = if end == End::Left { 0 } else { last };
-                    let (gx, gw) = crate::quadrature::gauss_legendre(3);
                     for r in 0..self.config.ny {
-                        let y0 = self.ys[2 * r];
+                        let y0 = self.ys[k * r];
                         for (xi, w) in gx.iter().zip(&gw) {
-                            let (n, _) = crate::shape::lagrange(2, *xi);
+                            let (n, _) = crate::shape::lagrange(k, *xi);
                             let y = y0 + (xi + 1.0) * hy / 2.0;
-                            for (k, nk) in n.iter().enumerate() {
-                                let node = col * nrow + 2 * r + k;
-                                f[node][0] += -12.0 * couple * s * s * y * nk * w * hy / 2.0;
+                            for (j, nj) in n.iter().enumerate() {
+                                let node = col * nrow + k * r + j;
+                                f[node][0] += -12.0 * couple * s * s * y * nj * w * hy / 2.0;
                             }
                         }
                     }
                 }
                 StripLoad::UpperFace { q } => {
                     for e in 0..self.config.nx {
-                        let h = self.xs[2 * e + 2] - self.xs[2 * e];
-                        for (k, wk) in simpson.iter().enumerate() {
-                            let n = (2 * e + k) * nrow + nrow - 1;
-                            f[n][0] += q[0] * wk * h;
-                            f[n][1] += q[1] * wk * h;
+                        let h = self.xs[k * (e + 1)] - self.xs[k * e];
+                        for (i, wi) in simpson.iter().enumerate() {
+                            let n = (k * e + i) * nrow + nrow - 1;
+                            f[n][0] += q[0] * wi * h;
+                            f[n][1] += q[1] * wi * h;
                         }
                     }
                 }
                 StripLoad::Body { q } => {
-                    // s q int int N dX dY: tensor Simpson per element.
+                    // s q int int N dX dY: tensor weights per element.
                     for el in &self.elements {
-                        for kk in 0..3 {
-                            for i in 0..3 {
-                                let n = el.nodes[i + 3 * kk];
-                                let w = s * simpson[i] * simpson[kk] * el.geo.hx * el.geo.hy;
+                        let nodes = self.nodes_of(el);
+                        for j in 0..=k {
+                            for i in 0..=k {
+                                let n = nodes[i + (k + 1) * j];
+                                let w = s * simpson[i] * simpson[j] * el.geo.hx * el.geo.hy;
                                 f[n][0] += q[0] * w;
                                 f[n][1] += q[1] * w;
                             }

@@ -89,22 +89,24 @@ fn residual_and_tangent_match_finite_differences() {
         },
         false,
     )];
-    let cases = [
-        (StripDiscretisation::new(&cant).unwrap(), 0.7),
-        (
-            StripDiscretisation::new(&StripConfig::platen_column(2.0, 2, 2)).unwrap(),
-            0.3,
-        ),
-        (StripDiscretisation::new(&pinned).unwrap(), 0.2),
-        (
-            StripDiscretisation::with_platen_angles(
-                &StripConfig::new(1.0, FaceSupport::Platen, FaceSupport::Platen, 2, 2),
-                [-0.2, 0.3],
-            )
-            .unwrap(),
+    let platen = StripConfig::platen_column(2.0, 2, 2);
+    let rotated = StripConfig::new(1.0, FaceSupport::Platen, FaceSupport::Platen, 2, 2);
+    // Every element degree: Q2 / P1, Q3 / P2, Q4 / P3.
+    let mut cases = Vec::new();
+    for order in 2..=element::MAX_ORDER {
+        let k = |c: &StripConfig| StripConfig { order, ..c.clone() };
+        cases.push((StripDiscretisation::new(&k(&cant)).unwrap(), 0.7));
+        cases.push((StripDiscretisation::new(&k(&platen)).unwrap(), 0.3));
+        cases.push((StripDiscretisation::new(&k(&pinned)).unwrap(), 0.2));
+        // The reference state's face nodes sit rotated by the platen angle, so the angles
+        // shrink with the node spacing (at 0.3 rad the Q4 face nodes would overtake their
+        // neighbours: an inverted element).
+        let a = 2.0 / order as f64;
+        cases.push((
+            StripDiscretisation::with_platen_angles(&k(&rotated), [-0.2 * a, 0.3 * a]).unwrap(),
             0.0,
-        ),
-    ];
+        ));
+    }
     for (i, (d, p)) in cases.iter().enumerate() {
         let u = wavy(d, 0.05);
         let (er, ek) = fd_check(d, &u, *p, 1e-6);
@@ -180,10 +182,14 @@ fn pivots(d: &StripDiscretisation, u: &[f64], p: f64) -> (usize, f64) {
 #[test]
 fn homogeneous_compression_and_tension_are_exact() {
     // P / (mu B H) = a^-3 - a (compression positive), theory Sec. 14. The discrete state is
-    // exact (Q2 contains the linear field, P1 the constant pressure), so the residual is at
-    // round-off: entries are sums of O(10) terms of size <= s |P| h ~ 1, hence 1e-13.
-    for s in [0.5, 3.0] {
-        let d = StripDiscretisation::new(&StripConfig::platen_column(s, 3, 2)).unwrap();
+    // exact (Qk contains the linear field, P(k-1) the constant pressure), so the residual is
+    // at round-off: entries are sums of O(10) terms of size <= s |P| h ~ 1, hence 1e-13.
+    for (s, order) in [(0.5, 2), (3.0, 2), (3.0, 3), (0.5, 4), (3.0, 4)] {
+        let c = StripConfig {
+            order,
+            ..StripConfig::platen_column(s, 3, 2)
+        };
+        let d = StripDiscretisation::new(&c).unwrap();
         // The zero vector is the stress-free reference: R(0, 0) = 0 exactly.
         let r0 = d.evaluate(&vec![0.0; d.ndof()], 0.0, ALL).unwrap().residual;
         assert_eq!(max_abs(&r0), 0.0);
@@ -227,7 +233,7 @@ fn constrained_eigen(d: &StripDiscretisation, u: &[f64], p: f64) -> (f64, usize)
     let index = f.negative_eigenvalues().expect("LDL^T inertia") - d.constraint_count();
     let mut is_p = vec![false; d.ndof()];
     for pd in d.pressure_dofs() {
-        for g in pd {
+        for &g in pd {
             is_p[g] = true;
         }
     }
@@ -577,9 +583,18 @@ fn bad_descriptions_are_typed_errors_naming_the_field() {
     let mut c = ok.clone();
     c.ny = MAX_ACROSS + 1;
     assert_eq!(field(&c), "ny (thickness elements)");
+    for order in [0, 1, 5] {
+        let mut c = ok.clone();
+        c.order = order;
+        assert_eq!(field(&c), "order");
+    }
+    // Order 3 with an odd number of thickness elements has no midline node row.
     let mut c = ok.clone();
     c.order = 3;
-    assert_eq!(field(&c), "order");
+    c.ny = 3;
+    assert_eq!(field(&c), "ny (thickness elements)");
+    c.ny = 2;
+    assert!(StripDiscretisation::new(&c).is_ok());
     let mut c = ok.clone();
     c.grading = 0.5;
     assert_eq!(field(&c), "grading");
@@ -773,6 +788,147 @@ fn explore_cantilever_min_stretch() {
                     d.step_is_continuous(&u, &u)
                 );
             }
+        }
+    }
+}
+
+#[test]
+#[ignore = "exploration: element degree"]
+fn explore_orders() {
+    // Critical loads against the slab for Qk / P(k-1), and where the index first exceeds the
+    // number of slab modes below the strain (a spurious mode).
+    for order in [2usize, 3, 4] {
+        for (s, nx, ny) in [
+            (5.0, 10, 2),
+            (5.0, 20, 2),
+            (5.0, 10, 4),
+            (2.0, 4, 2),
+            (2.0, 8, 2),
+        ] {
+            let c = StripConfig {
+                order,
+                ..StripConfig::platen_column(s, nx, ny)
+            };
+            let d = StripDiscretisation::new(&c).unwrap();
+            let slabs: Vec<f64> = (1..=60).map(|n| slab(s, n)).collect();
+            let t = std::time::Instant::now();
+            let found = platen_criticals(&d, 0.45, 90);
+            let mut line = String::new();
+            for (e, idx) in found.iter().take(6) {
+                let below = slabs.iter().filter(|x| **x < *e * (1.0 + 1e-3)).count();
+                let n = slabs
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| (a.1 - e).abs().total_cmp(&(b.1 - e).abs()))
+                    .map(|(i, _)| i + 1)
+                    .unwrap_or(0);
+                let rel = (load_of(*e) - load_of(slabs[n - 1])) / load_of(slabs[n - 1]);
+                line += &format!(" [e {e:.5} idx {idx} slab<= {below} n {n} {rel:+.2e}]");
+            }
+            println!(
+                "k {order} s {s} {nx}x{ny} ({} dof, {:.1} s):{line}",
+                d.ndof(),
+                t.elapsed().as_secs_f64()
+            );
+        }
+    }
+}
+
+/// The strain at which the constrained second variation of the platen column's homogeneous
+/// compression first has more negative eigenvalues than the slab has modes below that
+/// strain (+2 %, for the discretisation's shift of the physical ones): the onset of the
+/// element's spurious modes, scanned in steps of 0.0025 to 0.45 (Biot's surface instability is
+/// at 0.456). `None` if none up to there.
+fn spurious_onset(d: &StripDiscretisation) -> Option<f64> {
+    let s = d.slenderness();
+    let slabs: Vec<f64> = (1..=200).map(|n| slab(s, n)).collect();
+    (1..=180).map(|i| 0.45 * i as f64 / 180.0).find(|&e| {
+        let a = 1.0 - e;
+        let p = (1.0 - a.powi(4)) / a.powi(3);
+        let (_, idx) = constrained_eigen(d, &homogeneous(d, a), p);
+        idx > slabs.iter().filter(|x| **x < e * 1.02).count()
+    })
+}
+
+#[test]
+#[ignore = "exploration: spurious onset against the element aspect"]
+fn explore_onset() {
+    for order in [2usize, 3, 4] {
+        for (s, nx, ny) in [
+            (5.0, 80usize, 4usize),
+            (5.0, 80, 2),
+            (5.0, 7, 4),
+            (5.0, 3, 4),
+            (5.0, 3, 2),
+        ] {
+            let c = StripConfig {
+                order,
+                ..StripConfig::platen_column(s, nx, ny)
+            };
+            let d = StripDiscretisation::new(&c).unwrap();
+            let t = std::time::Instant::now();
+            let onset = spurious_onset(&d);
+            println!(
+                "k {order} s {s} {nx}x{ny} hx/hy {:.2}: onset {onset:?} ({:.1} s)",
+                s * ny as f64 / nx as f64,
+                t.elapsed().as_secs_f64()
+            );
+        }
+    }
+}
+
+#[test]
+fn spurious_onset_lookup_takes_the_smaller_neighbour() {
+    // Tabulated aspects give their own value; between two, the smaller; below the table, the
+    // first less 0.05; beyond, the last (0.45 where none was found).
+    assert_eq!(spurious_onset_strain(2, 1.0), 0.2275);
+    assert_eq!(spurious_onset_strain(2, 1.0 - 1e-12), 0.2275);
+    assert_eq!(spurious_onset_strain(2, 1.5), 0.2275);
+    assert_eq!(spurious_onset_strain(3, 0.7), 0.1625);
+    assert_eq!(spurious_onset_strain(4, 5.0), 0.275);
+    assert_eq!(spurious_onset_strain(2, 100.0), 0.45);
+    assert_eq!(spurious_onset_strain(4, 100.0), 0.3775);
+    assert!((spurious_onset_strain(2, 0.01) - (0.3525 - 0.05)).abs() < 1e-15);
+    assert!((spurious_onset_strain(3, f64::NAN) - (0.33 - 0.05)).abs() < 1e-15);
+}
+
+#[test]
+fn no_spurious_mode_before_the_tabulated_onset() {
+    // The table is a lower bound: on meshes it was not measured on (other L/H, sizes and
+    // aspects between the tabulated ones), the platen column's homogeneous compression at the
+    // tabulated onset has exactly as many negative eigenvalues as the slab has modes below
+    // that strain (+2 %). A table value above the element's true onset fails here (its
+    // spurious mode is negative there). Past the onset plus 0.04 the index does exceed the
+    // count on the aspect-1 meshes (the check can fail: the spurious modes are there).
+    for (order, s, nx, ny) in [
+        (2usize, 8.0, 16usize, 4usize),
+        (2, 3.0, 2, 2),
+        (3, 8.0, 8, 4),
+        (3, 4.0, 8, 2),
+        (4, 3.0, 6, 2),
+        (4, 8.0, 4, 2),
+    ] {
+        let c = StripConfig {
+            order,
+            ..StripConfig::platen_column(s, nx, ny)
+        };
+        let d = StripDiscretisation::new(&c).unwrap();
+        let onset = d.spurious_onset_strain();
+        let slabs: Vec<f64> = (1..=200).map(|n| slab(s, n)).collect();
+        let count = |e: f64| slabs.iter().filter(|x| **x < e * 1.02).count();
+        let index = |e: f64| {
+            let a = 1.0 - e;
+            constrained_eigen(&d, &homogeneous(&d, a), a.powi(-3) - a).1
+        };
+        assert_eq!(
+            index(onset),
+            count(onset),
+            "Q{order} L/H {s} {nx} x {ny}: onset {onset}"
+        );
+        let aspect = s * ny as f64 / nx as f64;
+        if (aspect - 1.0).abs() < 1e-12 {
+            let past = onset + 0.04;
+            assert!(index(past) > count(past), "Q{order} {nx} x {ny} at {past}");
         }
     }
 }

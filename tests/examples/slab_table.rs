@@ -1,0 +1,203 @@
+//! `docs/slab.md`: the strip between two platens (`softbeam critical --model plane-strain --bc
+//! pinned`, the same code path: `softbeam_scene::critical::evaluate_plane_strain`) against the
+//! slab's closed-form critical loads (theory Sec. 9), modes 1-3 at `L/H = 2, 3, 5, 10, 20`, at
+//! the named resolutions, and the observed convergence order of each element degree.
+//!
+//! `cargo run --release -p softbeam-tests --example slab_table` (about a minute on 2 cores).
+//! Exits 1, naming the case, when a case listed as reachable misses `1e-7`, when a point is
+//! labelled otherwise than its strain and the element's tabulated spurious onset say, or when
+//! an element degree does not converge at order `2k - 1/2` or better.
+
+use softbeam_incremental::strip::spurious_onset_strain;
+use softbeam_incremental::Resolution;
+use softbeam_model::slab::slab_critical;
+use softbeam_model::Support;
+use softbeam_scene::critical::evaluate_plane_strain;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// The accuracy the issue asks for.
+const TARGET: f64 = 1e-7;
+
+/// One case: `L/H`, mode, and the named mesh `(k, nx, ny)` (`None`: beyond the elements).
+struct Case {
+    s: f64,
+    mode: u32,
+    mesh: Option<(usize, usize, usize)>,
+}
+
+fn cases() -> Vec<Case> {
+    let c = |s, mode, mesh| Case { s, mode, mesh };
+    vec![
+        c(2.0, 1, Some((4, 4, 8))),
+        c(2.0, 2, None),
+        c(2.0, 3, None),
+        c(3.0, 1, Some((4, 5, 4))),
+        // Reachable (Q4 on 6 x 16, aspect 8: -2.3e-8) but 280 s: measured by hand, not here.
+        c(3.0, 2, None),
+        c(3.0, 3, None),
+        c(5.0, 1, Some((4, 4, 4))),
+        c(5.0, 2, Some((4, 8, 8))),
+        // Q4 on 5 x 8 (aspect 8) gives 2.8e-6; 1e-7 needs about 10 x 16: minutes.
+        c(5.0, 3, None),
+        c(10.0, 1, Some((4, 8, 4))),
+        c(10.0, 2, Some((4, 8, 4))),
+        c(10.0, 3, Some((4, 16, 4))),
+        c(20.0, 1, Some((4, 16, 4))),
+        c(20.0, 2, Some((4, 16, 4))),
+        c(20.0, 3, Some((4, 16, 4))),
+    ]
+}
+
+/// `(relative load error vs the slab, strain, outcome, seconds)`.
+fn run(
+    s: f64,
+    mode: u32,
+    k: usize,
+    nx: usize,
+    ny: usize,
+) -> Result<(f64, f64, String, f64), String> {
+    let t = Instant::now();
+    let r = evaluate_plane_strain(
+        Support::Pinned,
+        s,
+        mode,
+        Resolution {
+            elements: nx,
+            order: k,
+        },
+        ny,
+    )
+    .map_err(|e| format!("L/H {s} mode {mode} Q{k} {nx} x {ny}: {e}"))?;
+    let secs = t.elapsed().as_secs_f64();
+    let slab = slab_critical(Support::Pinned, s, mode)
+        .map_err(|e| format!("slab L/H {s} mode {mode}: {e:?}"))?;
+    let (Some(p), Some(e)) = (r.critical_load, r.critical_strain) else {
+        return Err(format!(
+            "L/H {s} mode {mode} Q{k} {nx} x {ny}: no critical point ({})",
+            r.outcome
+        ));
+    };
+    Ok((p / slab.load - 1.0, e, r.outcome, secs))
+}
+
+fn main() -> ExitCode {
+    let mut failures = Vec::new();
+    let mut rows = Vec::new();
+    let cs = cases();
+    // Two workers (the machine's cores), rows printed in order.
+    let results: Vec<Option<Result<(f64, f64, String, f64), String>>> = std::thread::scope(|sc| {
+        let chunks: Vec<Vec<(usize, &Case)>> = (0..2)
+            .map(|w| cs.iter().enumerate().filter(|(i, _)| i % 2 == w).collect())
+            .collect();
+        let handles: Vec<_> = chunks
+            .into_iter()
+            .map(|chunk| {
+                sc.spawn(move || {
+                    chunk
+                        .into_iter()
+                        .map(|(i, c)| (i, c.mesh.map(|(k, nx, ny)| run(c.s, c.mode, k, nx, ny))))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        let mut all: Vec<(usize, Option<_>)> = handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_default())
+            .collect();
+        all.sort_by_key(|(i, _)| *i);
+        all.into_iter().map(|(_, r)| r).collect()
+    });
+    println!("| L/H | mode | slab strain | element | mesh (nx x ny) | aspect hx/hy | spurious onset (strain) | rel. error vs slab | within 1e-7 | s |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for (c, r) in cs.iter().zip(results) {
+        let slab = slab_critical(Support::Pinned, c.s, c.mode)
+            .map(|x| x.strain)
+            .unwrap_or(f64::NAN);
+        match (c.mesh, r) {
+            (Some((k, nx, ny)), Some(Ok((err, e, outcome, secs)))) => {
+                let aspect = c.s * ny as f64 / nx as f64;
+                let onset = spurious_onset_strain(k, aspect);
+                let met = err.abs() <= TARGET;
+                if !met {
+                    failures.push(format!(
+                        "L/H {} mode {}: error {err:e} > {TARGET:e}",
+                        c.s, c.mode
+                    ));
+                }
+                // The label must follow the tabulated onset.
+                if (outcome == "ok") != (e <= onset) {
+                    failures.push(format!(
+                        "L/H {} mode {}: outcome {outcome:?} at strain {e} with onset {onset}",
+                        c.s, c.mode
+                    ));
+                }
+                rows.push(format!(
+                    "| {} | {} | {slab:.4} | Q{k} / P{} | {nx} x {ny} | {aspect:.2} | {onset:.4} | {err:+.2e} | {} | {secs:.1} |",
+                    c.s,
+                    c.mode,
+                    k - 1,
+                    if met { "yes" } else { "NO" }
+                ));
+            }
+            (Some(_), Some(Err(e))) => {
+                failures.push(e.clone());
+                rows.push(format!(
+                    "| {} | {} | {slab:.4} | | | | | failed: {e} | NO | |",
+                    c.s, c.mode
+                ));
+            }
+            _ => rows.push(format!(
+                "| {} | {} | {slab:.4} | beyond the elements (see below) | | | | | | |",
+                c.s, c.mode
+            )),
+        }
+    }
+    for r in &rows {
+        println!("{r}");
+    }
+    // Convergence: L/H = 5, mode 1, meshes 4 x 2, 8 x 4, 16 x 8 (aspect 2.5), each degree.
+    println!();
+    println!("| element | error 4 x 2 | error 8 x 4 | error 16 x 8 | observed order (last pair above 1e-10) | expected 2k |");
+    println!("|---|---|---|---|---|---|");
+    for k in 2..=4usize {
+        let mut errs = Vec::new();
+        for m in [1usize, 2, 4] {
+            match run(5.0, 1, k, 4 * m, 2 * m) {
+                Ok((e, ..)) => errs.push(e),
+                Err(e) => {
+                    failures.push(e);
+                    errs.push(f64::NAN);
+                }
+            }
+        }
+        // Orders of consecutive pairs whose finer error is above the Newton floor (1e-10).
+        let order = (0..2)
+            .rev()
+            .find(|&i| errs[i + 1].abs() > 1e-10)
+            .map(|i| (errs[i] / errs[i + 1]).abs().log2());
+        let shown = order.map_or("-".to_string(), |o| format!("{o:.2}"));
+        if !order.is_some_and(|o| o >= 2.0 * k as f64 - 0.5) {
+            failures.push(format!(
+                "Q{k}: observed order {shown} below {}",
+                2.0 * k as f64 - 0.5
+            ));
+        }
+        println!(
+            "| Q{k} / P{} | {:+.2e} | {:+.2e} | {:+.2e} | {shown} | {} |",
+            k - 1,
+            errs[0],
+            errs[1],
+            errs[2],
+            2 * k
+        );
+    }
+    if failures.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        for f in failures {
+            eprintln!("slab_table: {f}");
+        }
+        ExitCode::FAILURE
+    }
+}
