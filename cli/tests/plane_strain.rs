@@ -263,7 +263,11 @@ fn q4_strip_between_platens_meets_the_slab_to_1e_7() {
         .unwrap();
         let exact = slab_critical(Support::Pinned, s.parse().unwrap(), 1).unwrap();
         let p = v["critical_load"].as_f64().unwrap();
-        assert!((p / exact.load - 1.0).abs() < 1e-7, "L/H {s}: {p} vs {}", exact.load);
+        assert!(
+            (p / exact.load - 1.0).abs() < 1e-7,
+            "L/H {s}: {p} vs {}",
+            exact.load
+        );
         assert_eq!(v["outcome"], "ok");
     }
 }

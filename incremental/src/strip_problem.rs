@@ -107,7 +107,7 @@ pub fn strip_config(scene: &Scene, res: &StripResolution) -> Result<StripConfig,
             range: "2..=4 for the plane-strain strip (Qk displacement, P(k-1) pressure)",
         });
     }
-    if (order * res.thickness_elements) % 2 != 0 {
+    if !(order * res.thickness_elements).is_multiple_of(2) {
         return Err(SceneError::Invalid {
             field: "resolution.thickness_elements".into(),
             value: res.thickness_elements as f64,

@@ -1098,7 +1098,7 @@ impl SceneFile {
                     "2..=4 for beam.law = \"plane-strain\" (Qk displacement, discontinuous P(k-1) pressure)",
                 ));
             }
-            if (order as usize * ny) % 2 != 0 {
+            if !(order as usize * ny).is_multiple_of(2) {
                 return Err(invalid(
                     "resolution.thickness_elements",
                     ny,

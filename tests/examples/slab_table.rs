@@ -49,14 +49,11 @@ fn cases() -> Vec<Case> {
     ]
 }
 
-/// `(relative load error vs the slab, strain, outcome, seconds)`.
-fn run(
-    s: f64,
-    mode: u32,
-    k: usize,
-    nx: usize,
-    ny: usize,
-) -> Result<(f64, f64, String, f64), String> {
+/// `(relative load error vs the slab, strain, outcome, seconds)`, or why there is none.
+type Outcome = Result<(f64, f64, String, f64), String>;
+
+/// One strip critical load against the slab.
+fn run(s: f64, mode: u32, k: usize, nx: usize, ny: usize) -> Outcome {
     let t = Instant::now();
     let r = evaluate_plane_strain(
         Support::Pinned,
@@ -86,7 +83,7 @@ fn main() -> ExitCode {
     let mut rows = Vec::new();
     let cs = cases();
     // Two workers (the machine's cores), rows printed in order.
-    let results: Vec<Option<Result<(f64, f64, String, f64), String>>> = std::thread::scope(|sc| {
+    let results: Vec<Option<Outcome>> = std::thread::scope(|sc| {
         let chunks: Vec<Vec<(usize, &Case)>> = (0..2)
             .map(|w| cs.iter().enumerate().filter(|(i, _)| i % 2 == w).collect())
             .collect();

@@ -102,7 +102,7 @@ pub fn spurious_onset_strain(order: usize, aspect: f64) -> f64 {
     let aspect = aspect * (1.0 + 1e-9);
     let at = |i: usize| SPURIOUS_ONSET[i].1[k].unwrap_or(0.45);
     let n = SPURIOUS_ONSET.len();
-    if !(aspect >= SPURIOUS_ONSET[0].0) {
+    if aspect.is_nan() || aspect < SPURIOUS_ONSET[0].0 {
         return at(0) - 0.05;
     }
     for i in 0..n - 1 {
@@ -404,7 +404,7 @@ impl StripDiscretisation {
         let ny = check_count("ny (thickness elements)", c.ny, 1, MAX_ACROSS)?;
         let k = check_count("order", c.order, 2, element::MAX_ORDER)?;
         check_count("nx * ny", nx.saturating_mul(ny), 1, max_elements(k))?;
-        if (k * ny) % 2 != 0 {
+        if !(k * ny).is_multiple_of(2) {
             return Err(StripError::OutOfRange {
                 name: "ny (thickness elements)",
                 value: ny as f64,
