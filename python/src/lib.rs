@@ -228,10 +228,11 @@ fn scene_from(obj: &Bound<'_, PyAny>) -> PyResult<SceneFile> {
     ))
 }
 
-/// `critical(model, bc, slenderness, mode, method, elements, order)`: the fields of
-/// `softbeam critical --format json`.
+/// `critical(model, bc, slenderness, mode, method, elements, order, thickness_elements)`: the
+/// fields of `softbeam critical --format json` (`thickness_elements`: plane-strain only, like
+/// `--thickness-elements`).
 #[pyfunction]
-#[pyo3(signature = (model, bc, slenderness, mode=1, method="analytic", elements=None, order=None))]
+#[pyo3(signature = (model, bc, slenderness, mode=1, method="analytic", elements=None, order=None, thickness_elements=None))]
 #[allow(clippy::too_many_arguments)] // the Python signature: keyword arguments with defaults
 fn critical(
     py: Python<'_>,
@@ -242,10 +243,24 @@ fn critical(
     method: &str,
     elements: Option<usize>,
     order: Option<usize>,
+    thickness_elements: Option<usize>,
 ) -> PyResult<Py<PyAny>> {
     let model: Model = model
         .parse()
         .map_err(|e: String| scene_error(format!("model: {e}")))?;
+    if let Some(ny) = thickness_elements {
+        if model != Model::PlaneStrain {
+            return Err(scene_error(
+                "thickness_elements: applies only to model=\"plane-strain\"",
+            ));
+        }
+        let most = softbeam_incremental::strip_problem::MAX_THICKNESS_ELEMENTS;
+        if !(1..=most).contains(&ny) {
+            return Err(scene_error(format!(
+                "thickness_elements: {ny} is outside 1..={most}"
+            )));
+        }
+    }
     let bc: Support = bc
         .parse()
         .map_err(|e: <Support as std::str::FromStr>::Err| scene_error(format!("bc: {e}")))?;
@@ -273,8 +288,9 @@ fn critical(
                 order: order.unwrap_or(d.order),
             };
             let stop = AtomicBool::new(false);
-            let (r, interrupted) = run_interruptible(py, &stop, || {
-                output::evaluate_discrete(model, bc, s, mode, res)
+            let (r, interrupted) = run_interruptible(py, &stop, || match thickness_elements {
+                Some(ny) => output::evaluate_plane_strain(bc, s, mode, res, ny),
+                None => output::evaluate_discrete(model, bc, s, mode, res),
             });
             if let Some(e) = interrupted {
                 return Err(e);

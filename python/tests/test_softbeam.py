@@ -79,6 +79,10 @@ def test_critical_matches_cli_json(cli, args):
         (dict(model="timoshenko", bc="pinned", slenderness=5.0, mode=0), "mode"),
         (dict(model="timoshenko", bc="pinned", slenderness=5.0, method="fem"), "method"),
         (dict(model="timoshenko", bc="pinned", slenderness=5.0, elements=8), "elements"),
+        (dict(model="timoshenko", bc="pinned", slenderness=5.0, method="discrete",
+              thickness_elements=4), "thickness_elements"),
+        (dict(model="plane-strain", bc="pinned", slenderness=5.0, thickness_elements=0),
+         "thickness_elements"),
     ],
 )
 def test_critical_bad_input_names_the_argument(kwargs, word):
@@ -86,6 +90,19 @@ def test_critical_bad_input_names_the_argument(kwargs, word):
         softbeam.critical(**kwargs)
     assert word in str(e.value)
     assert isinstance(e.value, ValueError)
+
+
+
+def test_critical_plane_strain_q4_matches_cli_and_the_slab(cli):
+    # Q4 / P3 on 4 x 4 elements between platens at L/H = 5: the slab to 1e-7 (docs/slab.md),
+    # and the same record as `softbeam critical --order 4 --elements 4 --thickness-elements 4`.
+    args = ["critical", "--model", "plane-strain", "--bc", "pinned", "--slenderness", "5",
+            "--order", "4", "--elements", "4", "--thickness-elements", "4", "--format", "json"]
+    out = json.loads(subprocess.run([cli, *args], capture_output=True, text=True, check=True).stdout)
+    got = softbeam.critical("plane-strain", "pinned", 5.0, method="discrete", elements=4, order=4,
+                            thickness_elements=4)
+    assert got == out
+    assert abs(got["error_vs_slab"]) < 1e-7
 
 
 # --- run -----------------------------------------------------------------------------------

@@ -51,6 +51,7 @@ def critical(
     method: str = "analytic",
     elements: int | None = None,
     order: int | None = None,
+    thickness_elements: int | None = None,
 ) -> Dict[str, Any]:
     """Critical load of the straight column: the fields of ``softbeam critical --format json``.
 
@@ -58,9 +59,13 @@ def critical(
     ``linear-unshearable``) or ``slab`` (the exact plane-strain slab); ``bc``: ``pinned``,
     ``clamped`` or ``cantilever``; ``slenderness`` = L/H; ``method``: ``analytic`` (closed form,
     microseconds) or ``discrete`` (the discretised column, ``elements`` of degree ``order``).
+    ``model="plane-strain"`` is the 2-D strip (always discrete; ``order`` 2..4 is its element
+    degree, ``thickness_elements`` its elements across, default 4).
     ``critical_load`` is P/(mu B H) (compression positive), ``error_vs_slab`` = P/P_slab - 1.
     """
-    return _softbeam.critical(model, bc, float(slenderness), int(mode), method, elements, order)
+    return _softbeam.critical(
+        model, bc, float(slenderness), int(mode), method, elements, order, thickness_elements
+    )
 
 
 def run(scene: Scene) -> Dict[str, Any]:
