@@ -42,6 +42,54 @@ impl Default for StripResolution {
     }
 }
 
+/// Grading of the strip's reference meshes towards bonded faces (longest / shortest element
+/// along the axis; the corners of a bonded face are singular). The meshes of `docs/strip.md`,
+/// of the `--tolerance` chooser and of `softbeam bench`; no effect on a strip without a bonded
+/// face.
+pub const REFERENCE_GRADING: f64 = 8.0;
+
+/// A change below this relative size is round-off (the continuation's Newton tolerance); added
+/// to every [`reference_estimates`] so that an estimate is never 0.
+pub const REFERENCE_ROUND_OFF: f64 = 1e-11;
+
+/// The nested reference meshes of the strip of a beam of slenderness `L/H`:
+/// `(2 s, 2), (4 s, 4), (8 s, 8)` Q2 elements (along, across), `s = ceil(L/H)`: elements of
+/// aspect ratio 1/2 (before grading), each level the previous one halved.
+pub fn reference_levels(slenderness: f64) -> [(usize, usize); 3] {
+    let s = if slenderness.is_finite() && slenderness >= 1.0 {
+        slenderness.ceil() as usize
+    } else {
+        1
+    };
+    [(2 * s, 2), (4 * s, 4), (8 * s, 8)]
+}
+
+/// Discretisation error estimates of three nested strip levels from the distances of their
+/// results, `d01 = |Q_0 - Q_1|` and `d12 = |Q_1 - Q_2|` (the finest level last): Richardson
+/// extrapolation with the observed order `r = log2(d01 / d12)` capped at 2 (the nominal order
+/// with the singular corners of bonded faces; the smaller order gives the larger, safer
+/// estimate), `e_2 = d12 / (2^r - 1)`, `e_1 = d12 2^r / (2^r - 1)`, `e_0 = d01 2^r / (2^r - 1)`,
+/// each plus [`REFERENCE_ROUND_OFF`]. `Err(r)` with the observed order when it is below 1 (or
+/// not a number): the levels are not in their asymptotic range and the strip's answer depends
+/// on the mesh.
+pub fn reference_estimates(d01: f64, d12: f64) -> Result<[f64; 3], f64> {
+    let r = if d12 > 0.0 && d01 > 0.0 {
+        (d01 / d12).log2().min(2.0)
+    } else {
+        2.0
+    };
+    if r.is_finite() && r >= 1.0 {
+        let f = 2f64.powf(r);
+        Ok([
+            d01 * f / (f - 1.0) + REFERENCE_ROUND_OFF,
+            d12 * f / (f - 1.0) + REFERENCE_ROUND_OFF,
+            d12 / (f - 1.0) + REFERENCE_ROUND_OFF,
+        ])
+    } else {
+        Err(r)
+    }
+}
+
 fn not_for_strip(field: String, value: impl Into<String>, reason: &'static str) -> SceneError {
     SceneError::NotForStrip {
         field,

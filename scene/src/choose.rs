@@ -109,7 +109,7 @@ pub const PLACEHOLDER_REFERENCE: LawKind = LawKind::TimoshenkoExact;
 /// Grading of the strip's reference meshes towards bonded faces (longest / shortest element;
 /// the corners of a bonded face are singular). The meshes of `docs/strip.md`; no effect on a
 /// strip without a bonded face.
-pub const STRIP_GRADING: f64 = 8.0;
+pub const STRIP_GRADING: f64 = softbeam_incremental::strip_problem::REFERENCE_GRADING;
 
 /// A change below this relative size is round-off (the critical-load search converges to a few
 /// eps; continuation to its Newton tolerance).
@@ -715,8 +715,7 @@ pub fn choose(
     // The strip: levels (2s, 2), (4s, 4), (8s, 8) Q2 elements (s = L/H rounded up), the
     // finest is the reference; its error from the two finer levels (nominal order 2: the
     // corners of bonded faces are singular).
-    let sx = (plan.slenderness.ceil() as usize).max(1);
-    let strip_levels = [(2 * sx, 2), (4 * sx, 4), (8 * sx, 8)];
+    let strip_levels = softbeam_incremental::strip_problem::reference_levels(plan.slenderness);
     let mut strip_note = String::from("was not used (options)");
     let mut mesh_dependent = false;
     let mut strip_samples: Vec<Sample> = Vec::new();
@@ -741,25 +740,18 @@ pub fn choose(
                     &strip_samples[1].q,
                     &strip_samples[2].q,
                 ];
-                let d01 = distance(a, b);
-                let d12 = distance(b, c);
-                let r = if d12 > 0.0 && d01 > 0.0 {
-                    (d01 / d12).log2().min(2.0)
-                } else {
-                    2.0
-                };
-                if r.is_finite() && r >= 1.0 {
-                    let f = 2f64.powf(r);
-                    let e2 = d12 / (f - 1.0) + ROUND_OFF;
-                    let e1 = d12 * f / (f - 1.0) + ROUND_OFF;
-                    let e0 = d01 * f / (f - 1.0) + ROUND_OFF;
-                    strip_ref = Some((c.clone(), e2, [e0, e1, e2]));
-                } else {
-                    mesh_dependent = true;
-                    strip_note = format!(
+                match softbeam_incremental::strip_problem::reference_estimates(
+                    distance(a, b),
+                    distance(b, c),
+                ) {
+                    Ok(errs) => strip_ref = Some((c.clone(), errs[2], errs)),
+                    Err(r) => {
+                        mesh_dependent = true;
+                        strip_note = format!(
                         "is not in its asymptotic range on {:?} (observed order {r:.2}): its answer depends on the mesh",
                         strip_levels
                     );
+                    }
                 }
             }
         }
