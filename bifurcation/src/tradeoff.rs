@@ -1,8 +1,13 @@
 //! The speed-accuracy trade, measured: for representative scenes, every law and resolution is
 //! run, timed, and compared with (a) the converged result of the same law (its finest
-//! resolution: the discretisation error) and (b) a reference (the exact plane-strain slab for
-//! critical loads, theory Sec. 9; the finest exact-thickness Timoshenko result otherwise, the
-//! richest model of the family): the model-plus-discretisation error. Points not dominated in
+//! resolution: the discretisation error) and (b) a [`Reference`], the truth of the same scene
+//! as far as it can be computed: the exact plane-strain slab's closed form for critical loads
+//! (theory Sec. 9), the converged plane-strain strip of the same scene otherwise (the
+//! `plane-strain` law on nested meshes, [`softbeam_incremental::strip_problem::reference_levels`],
+//! graded [`REFERENCE_GRADING`]:1 towards bonded faces: the meshes of the `--tolerance`
+//! chooser's strip references), with its own discretisation error estimated from the levels
+//! ([`reference`]). The error against the reference is then the
+//! model-plus-discretisation error, up to the reference's own estimate. Points not dominated in
 //! (time, error against the reference) form the Pareto front.
 //!
 //! [`choose`] is the documented rule behind `--tolerance`: split the tolerance evenly between
@@ -17,8 +22,12 @@ use crate::continuation::{
 };
 use crate::critical::{critical_points, CriticalOptions};
 use serde::{Deserialize, Serialize};
+use softbeam_incremental::strip_problem::{
+    reference_levels, REFERENCE_GRADING, REFERENCE_ROUND_OFF,
+};
 use softbeam_incremental::{
-    ColumnSupports, Discretisation, End, Load, LoadKind, Resolution, Scene, Support,
+    ColumnSupports, Discretisation, End, Load, LoadKind, Resolution, Scene, StripResolution,
+    Support,
 };
 use softbeam_model::slab::slab_critical;
 use softbeam_model::LawKind;
@@ -50,12 +59,18 @@ pub enum Case {
         /// `F L^2 / EI`.
         load_ei: f64,
     },
-    /// Load `P / P_cr(law, mesh)` of the pinned column's mode-1 post-buckling path where the end
-    /// rotation reaches `theta0` (degrees).
-    PostBuckling {
+    /// Load `P / P_cr(law, mesh)` of the column between frictionless platens (`platen` at
+    /// both ends, the right one loaded by an axial compressive end force), post-buckled in its
+    /// first (sway) mode, where the rotation of the mid-span section (the inflection) reaches
+    /// `theta0` (degrees). For every beam law this is the pinned column's post-buckling path
+    /// measured at the end rotation (the pinned column shifted by half a wave: the same values,
+    /// converged). The platen is the slab's own boundary condition, so the plane-strain strip
+    /// takes this column without idealisation; a pinned end has only the strip's
+    /// midpoint-pinned face (a point force, singular in 2-D) as its counterpart.
+    PlatenPostBuckling {
         /// `L / H`.
         slenderness: f64,
-        /// End rotation (degrees).
+        /// Rotation of the mid-span section (degrees).
         theta0_deg: f64,
     },
 }
@@ -69,10 +84,10 @@ impl Case {
                 slenderness,
                 load_ei,
             } => format!("cantilever tip FL^2/EI={load_ei} L/H={slenderness}"),
-            Case::PostBuckling {
+            Case::PlatenPostBuckling {
                 slenderness,
                 theta0_deg,
-            } => format!("post-buckling theta0={theta0_deg}deg L/H={slenderness}"),
+            } => format!("platen post-buckling theta(L/2)={theta0_deg}deg L/H={slenderness}"),
         }
     }
 
@@ -80,7 +95,7 @@ impl Case {
         match *self {
             Case::CriticalPinned { slenderness }
             | Case::CantileverTip { slenderness, .. }
-            | Case::PostBuckling { slenderness, .. } => slenderness,
+            | Case::PlatenPostBuckling { slenderness, .. } => slenderness,
         }
     }
 }
@@ -130,9 +145,18 @@ pub struct Row {
 fn scene(case: &Case, law: LawKind, res: Resolution) -> Scene {
     let s = case.slenderness();
     match case {
-        Case::CriticalPinned { .. } | Case::PostBuckling { .. } => {
-            Scene::column(law, s, ColumnSupports::Pinned, res)
-        }
+        Case::CriticalPinned { .. } => Scene::column(law, s, ColumnSupports::Pinned, res),
+        Case::PlatenPostBuckling { .. } => Scene {
+            law,
+            slenderness: s,
+            left: Support::Platen,
+            right: Support::Platen,
+            loads: vec![Load::scaled(LoadKind::EndForce {
+                end: End::Right,
+                force: [-1.0, 0.0],
+            })],
+            resolution: res,
+        },
         Case::CantileverTip { .. } => Scene {
             law,
             slenderness: s,
@@ -195,13 +219,13 @@ fn evaluate(case: &Case, d: &Discretisation) -> Result<f64, String> {
                 (stop, _) => Err(format!("path stopped before the load: {stop}")),
             }
         }
-        Case::PostBuckling { theta0_deg, .. } => {
+        Case::PlatenPostBuckling { theta0_deg, .. } => {
             let crit =
                 crate::continuation::fundamental_critical_state(d, 1).map_err(|e| e.to_string())?;
             let opts = ContinuationOptions {
                 max_points: 2000,
                 monitor: Some(MonitorBound {
-                    quantity: Quantity::Rotation { at: 0.0 },
+                    quantity: Quantity::Rotation { at: 0.5 },
                     bound: theta0_deg.to_radians(),
                 }),
                 ..ContinuationOptions::default()
@@ -217,16 +241,232 @@ fn evaluate(case: &Case, d: &Discretisation) -> Result<f64, String> {
     }
 }
 
-/// The reference value of a case: the exact slab's critical load, or the finest run of the
-/// exact-thickness law among `resolutions`.
-pub fn reference(case: &Case, resolutions: &[Resolution]) -> Result<f64, RunError> {
-    if let Case::CriticalPinned { slenderness } = case {
-        if let Ok(c) = slab_critical(softbeam_model::Support::Pinned, *slenderness, 1) {
-            return Ok(c.load);
+/// One level of a strip reference's mesh ladder.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StripLevel {
+    /// Q2 elements along the axis.
+    pub elements: usize,
+    /// Q2 elements across the thickness.
+    pub thickness_elements: usize,
+    /// Grading along the axis towards bonded faces (longest / shortest element; 1 = uniform,
+    /// also where the case has no bonded face).
+    pub grading: f64,
+    /// The strip's unknowns.
+    pub unknowns: usize,
+    /// The case's output value on this mesh.
+    pub value: f64,
+    /// Wall time (s) of the run.
+    pub seconds: f64,
+}
+
+/// Where a case's reference comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "kind")]
+pub enum ReferenceSource {
+    /// The exact plane-strain slab's closed form (theory Sec. 9): exact, no discretisation.
+    Slab,
+    /// The plane-strain strip of the same scene on a nested ladder of meshes (coarsest first);
+    /// the reference is the finest level.
+    Strip {
+        /// The levels.
+        levels: Vec<StripLevel>,
+        /// The observed order of convergence of the three finest levels,
+        /// `log2(|Q_n-2 - Q_n-1| / |Q_n-1 - Q_n|)` (NaN with two levels).
+        observed_order: f64,
+    },
+}
+
+/// The reference of a case: its value, its own estimated relative discretisation error and
+/// where it comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Reference {
+    /// The value.
+    pub value: f64,
+    /// Estimated relative error of `value` (0 for the closed form).
+    pub error_estimate: f64,
+    /// Its source.
+    pub source: ReferenceSource,
+}
+
+impl Reference {
+    /// What the reference is, without commas (a CSV field): `exact slab closed form` or e.g.
+    /// `plane-strain 160x8 graded 8:1` (Q2 elements along x across; `uniform` without a bonded
+    /// face).
+    pub fn source_name(&self) -> String {
+        match &self.source {
+            ReferenceSource::Slab => "exact slab closed form".to_string(),
+            ReferenceSource::Strip { levels, .. } => match levels.last() {
+                Some(l) => format!(
+                    "plane-strain {}x{} {}",
+                    l.elements,
+                    l.thickness_elements,
+                    if l.grading > 1.0 {
+                        format!("graded {}:1", l.grading)
+                    } else {
+                        "uniform".to_string()
+                    }
+                ),
+                None => "plane-strain".to_string(),
+            },
         }
     }
-    let finest = finest(resolutions);
-    run(case, LawKind::TimoshenkoExact, finest, 1).map(|r| r.value)
+
+    /// [`Self::source_name`] with the error estimate, e.g.
+    /// `plane-strain 160x8 uniform, est. error 2.0e-6`.
+    pub fn label(&self) -> String {
+        match self.source {
+            ReferenceSource::Slab => format!("{} (theory Sec. 9), exact", self.source_name()),
+            ReferenceSource::Strip { .. } => format!(
+                "{}, est. error {:.1e}",
+                self.source_name(),
+                self.error_estimate
+            ),
+        }
+    }
+}
+
+/// Why a case's reference could not be computed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ReferenceError {
+    /// The slab's closed form failed.
+    #[error("reference: the exact slab's closed form: {0}")]
+    Slab(String),
+    /// A strip level failed.
+    #[error("reference: the plane-strain strip at {elements}x{thickness_elements}: {reason}")]
+    Strip {
+        /// Elements along.
+        elements: usize,
+        /// Elements across.
+        thickness_elements: usize,
+        /// What failed.
+        reason: String,
+    },
+    /// The strip's levels are not in their asymptotic range.
+    #[error(
+        "reference: the plane-strain strip does not converge on {levels:?} (observed order \
+         {order:.2}, below {STRIP_MIN_ORDER:.3}, or fewer than 2 levels): its answer depends on \
+         the mesh"
+    )]
+    MeshDependent {
+        /// The levels `(along, across)`.
+        levels: Vec<(usize, usize)>,
+        /// The observed order.
+        order: f64,
+    },
+}
+
+/// The least observed order of convergence at which [`STRIP_BOUND_FACTOR`]` |Q_n - Q_n-1|`
+/// bounds the finest level's error: `log2(3/2)` (the error of a sequence converging at order
+/// `r` is `|Q_n - Q_n-1| / (2^r - 1)`, at most twice the last change for `2^r >= 3/2`).
+pub const STRIP_MIN_ORDER: f64 = 0.584_962_500_721_156_2;
+
+/// The factor of the strip reference's error estimate `2 |Q_n - Q_n-1| / |Q_n|`.
+pub const STRIP_BOUND_FACTOR: f64 = 2.0;
+
+/// The strip's mesh ladder of a case: the `--tolerance` chooser's nested meshes
+/// ([`reference_levels`]: `(2s, 2), (4s, 4), (8s, 8)` Q2 elements, `s = ceil(L/H)`), or with
+/// `quick` its two coarser levels only (the estimate is then not checked by an observed order).
+pub fn strip_levels(case: &Case, quick: bool) -> Vec<(usize, usize)> {
+    let levels = reference_levels(case.slenderness());
+    levels[..if quick { 2 } else { 3 }].to_vec()
+}
+
+fn has_bonded_face(sc: &Scene) -> bool {
+    matches!(sc.left, Support::Clamped) || matches!(sc.right, Support::Clamped)
+}
+
+/// The plane-strain strip of the case at `nx x ny` Q2 elements (graded [`REFERENCE_GRADING`]:1
+/// towards bonded faces).
+pub fn run_strip(case: &Case, nx: usize, ny: usize) -> Result<StripLevel, ReferenceError> {
+    let err = |reason: String| ReferenceError::Strip {
+        elements: nx,
+        thickness_elements: ny,
+        reason,
+    };
+    let sc = scene(
+        case,
+        LawKind::TimoshenkoExact,
+        Resolution {
+            elements: nx,
+            order: 2,
+        },
+    );
+    let grading = if has_bonded_face(&sc) {
+        REFERENCE_GRADING
+    } else {
+        1.0
+    };
+    let d = Discretisation::plane_strain(
+        &sc,
+        StripResolution {
+            thickness_elements: ny,
+            grading,
+        },
+    )
+    .map_err(|e| err(e.to_string()))?;
+    let t = Instant::now();
+    let value = evaluate(case, &d).map_err(err)?;
+    Ok(StripLevel {
+        elements: nx,
+        thickness_elements: ny,
+        grading,
+        unknowns: d.ndof(),
+        value,
+        seconds: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// The reference of a case: the exact slab's critical load, or the plane-strain strip on the
+/// nested `levels` (coarsest first, at least 2; e.g. [`strip_levels`]), the finest being the
+/// reference. Its relative error estimate is [`STRIP_BOUND_FACTOR`]` |Q_n - Q_n-1| / |Q_n|`
+/// (plus round-off, [`REFERENCE_ROUND_OFF`]), a bound wherever the ladder converges at an order
+/// of at least [`STRIP_MIN_ORDER`]; with three or more levels the observed order of the three
+/// finest is checked against it ([`ReferenceError::MeshDependent`] below it).
+pub fn reference(case: &Case, levels: &[(usize, usize)]) -> Result<Reference, ReferenceError> {
+    if let Case::CriticalPinned { slenderness } = case {
+        return slab_critical(softbeam_model::Support::Pinned, *slenderness, 1)
+            .map(|c| Reference {
+                value: c.load,
+                error_estimate: 0.0,
+                source: ReferenceSource::Slab,
+            })
+            .map_err(|e| ReferenceError::Slab(e.to_string()));
+    }
+    if levels.len() < 2 {
+        return Err(ReferenceError::MeshDependent {
+            levels: levels.to_vec(),
+            order: f64::NAN,
+        });
+    }
+    let runs = levels
+        .iter()
+        .map(|&(nx, ny)| run_strip(case, nx, ny))
+        .collect::<Result<Vec<_>, _>>()?;
+    let n = runs.len();
+    let q = runs[n - 1].value;
+    // Relative changes, like the errors of the rows.
+    let change = |i: usize| (runs[i].value - runs[i - 1].value).abs() / q.abs();
+    let last = change(n - 1);
+    let observed_order = if n >= 3 {
+        (change(n - 2) / last).log2()
+    } else {
+        f64::NAN
+    };
+    // NaN (a zero change) passes: the levels agree to round-off.
+    if observed_order < STRIP_MIN_ORDER {
+        return Err(ReferenceError::MeshDependent {
+            levels: levels.to_vec(),
+            order: observed_order,
+        });
+    }
+    Ok(Reference {
+        value: q,
+        error_estimate: STRIP_BOUND_FACTOR * last + REFERENCE_ROUND_OFF,
+        source: ReferenceSource::Strip {
+            levels: runs,
+            observed_order,
+        },
+    })
 }
 
 fn finest(resolutions: &[Resolution]) -> Resolution {
@@ -237,19 +477,18 @@ fn finest(resolutions: &[Resolution]) -> Resolution {
         .unwrap_or_default()
 }
 
-/// The whole study of a case: every law x resolution, with errors and the Pareto front.
+/// The whole study of a case: every law x resolution, with errors against `reference` and the
+/// Pareto front.
 pub fn study(
     case: &Case,
     laws: &[LawKind],
     resolutions: &[Resolution],
     repeats: usize,
+    reference: &Reference,
 ) -> (Vec<Row>, Vec<RunError>) {
     let mut rows = Vec::new();
     let mut failures = Vec::new();
-    let reference = match reference(case, resolutions) {
-        Ok(r) => r,
-        Err(e) => return (rows, vec![e]),
-    };
+    let reference = reference.value;
     for &law in laws {
         let runs: Vec<Run> = resolutions
             .iter()
@@ -308,15 +547,17 @@ pub struct Choice {
 /// The `--tolerance` rule (module docs): among the laws whose converged result is within
 /// `tol / 2` of the reference, the law and resolution with the fewest unknowns whose result is
 /// within `tol / 2` of that law's converged result (ties: the cheaper law of
-/// [`LAW_COST_ORDER`]). The total error is then at most `tol`. `None` when no candidate meets
-/// both halves.
+/// [`LAW_COST_ORDER`]). The total error is then at most `tol` (up to the reference's own
+/// error estimate, which the choice reports beside it). `None` when no candidate meets both
+/// halves.
 pub fn choose(
     case: &Case,
     tolerance: f64,
     laws: &[LawKind],
     resolutions: &[Resolution],
-) -> Result<Option<Choice>, RunError> {
-    let reference = reference(case, resolutions)?;
+    reference: &Reference,
+) -> Option<Choice> {
+    let reference = reference.value;
     let finest = finest(resolutions);
     let mut best: Option<Choice> = None;
     for &law in LAW_COST_ORDER.iter().filter(|l| laws.contains(l)) {
@@ -353,5 +594,5 @@ pub fn choose(
             }
         }
     }
-    Ok(best)
+    best
 }

@@ -85,7 +85,7 @@ fn own_value(case: &Case, law: LawKind, r: Resolution) -> Option<(usize, f64)> {
                 _ => None,
             }
         }
-        Case::PostBuckling { .. } => None,
+        Case::PlatenPostBuckling { .. } => None,
     }
 }
 
@@ -177,8 +177,17 @@ fn tolerance_rule_matches_a_brute_force_search() {
             "{}: a run failed",
             case.label()
         );
+        // The rule is tested against a given reference (where it comes from is `reference`'s
+        // business, tested below): the brute force's own (the exact slab, or its finest
+        // exact-thickness run on the cantilever: no strip runs in this test).
+        let (given, _) = own_reference_and_converged(&case, &runs, LawKind::TimoshenkoExact);
+        let given = Reference {
+            value: given,
+            error_estimate: 0.0,
+            source: ReferenceSource::Slab,
+        };
         for tol in tols {
-            let choice = choose(&case, tol, &laws, &rs).unwrap();
+            let choice = choose(&case, tol, &laws, &rs, &given);
             let brute = brute_force_split(&case, tol, &runs);
             let at = format!("{} tol {tol}", case.label());
             match (choice, brute) {
@@ -211,4 +220,58 @@ fn tolerance_rule_matches_a_brute_force_search() {
     }
     // Not vacuous: most tolerances have a choice.
     assert!(chosen >= 6, "{chosen}");
+}
+
+/// The strip reference of a path case (issue 10): the estimate of the two-level (`--quick`)
+/// ladder covers the change to the next, finer level, and the three-level reference's own
+/// estimate is smaller. On the bonded cantilever, whose singular corners make it the slowest
+/// to converge of the bench's cases (measured: observed order 0.85 on 40x2, 80x4, 160x8).
+/// Measured: quick estimate 1.4e-4 against a change of 3.9e-5 to 160x8 (margin 3.6); the
+/// three-level estimate 7.8e-5 (true error about 2.2e-5 by a 320x16 run, not repeated here: it
+/// takes 50 s in release).
+#[test]
+fn strip_reference_estimate_covers_the_next_level() {
+    let case = Case::CantileverTip {
+        slenderness: 20.0,
+        load_ei: 5.0,
+    };
+    let levels = strip_levels(&case, false);
+    assert_eq!(levels, vec![(40, 2), (80, 4), (160, 8)]);
+    let full = reference(&case, &levels).unwrap();
+    let ReferenceSource::Strip {
+        levels: runs,
+        observed_order,
+    } = &full.source
+    else {
+        panic!("{full:?}: not the strip");
+    };
+    assert_eq!(runs.len(), 3);
+    assert!(runs.iter().all(|l| l.grading == 8.0), "{runs:?}");
+    assert!(*observed_order >= STRIP_MIN_ORDER, "{full:?}");
+    let quick = reference(&case, &strip_levels(&case, true)).unwrap();
+    assert_eq!(quick.value, runs[1].value, "the same run");
+    let change = (quick.value / full.value - 1.0).abs();
+    assert!(
+        change <= quick.error_estimate,
+        "{change:e} > {:e}",
+        quick.error_estimate
+    );
+    assert!(
+        full.error_estimate < quick.error_estimate,
+        "{full:?} vs {quick:?}"
+    );
+    assert_eq!(full.source_name(), "plane-strain 160x8 graded 8:1");
+}
+
+/// A ladder that cannot check itself is refused, not given an estimate of 0.
+#[test]
+fn a_one_level_strip_ladder_is_refused() {
+    let case = Case::CantileverTip {
+        slenderness: 20.0,
+        load_ei: 5.0,
+    };
+    assert!(matches!(
+        reference(&case, &[(40, 2)]),
+        Err(ReferenceError::MeshDependent { .. })
+    ));
 }

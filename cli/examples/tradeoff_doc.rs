@@ -13,7 +13,7 @@
 //! `<!-- timing -->` section, the Pareto front of wall time against error, whose rows depend
 //! on the machine's timings and are not compared.
 
-use softbeam_bifurcation::tradeoff::{Row, LAW_COST_ORDER};
+use softbeam_bifurcation::tradeoff::{ReferenceSource, Row, LAW_COST_ORDER};
 use softbeam_cli::bench::{plot, run, CaseReport};
 use softbeam_model::{Constraint, LawKind};
 use std::path::PathBuf;
@@ -34,6 +34,32 @@ fn element(law: LawKind, order: usize) -> String {
 
 fn deterministic(r: &CaseReport) {
     println!("### {}\n", r.case.label());
+    match &r.reference {
+        Ok(refc) => {
+            println!("Reference: {}, value {:.9e}.", refc.label(), refc.value);
+            if let ReferenceSource::Strip {
+                levels,
+                observed_order,
+            } = &refc.source
+            {
+                let ls: Vec<String> = levels
+                    .iter()
+                    .map(|l| {
+                        format!(
+                            "{}x{} ({} unknowns) {:.9e}",
+                            l.elements, l.thickness_elements, l.unknowns, l.value
+                        )
+                    })
+                    .collect();
+                println!(
+                    "Strip levels: {}; observed order {observed_order:.2}.",
+                    ls.join(", ")
+                );
+            }
+            println!();
+        }
+        Err(e) => println!("failed: {e}\n"),
+    }
     println!("| law | converged value (finest run) | model error vs reference | cheapest run within 1e-4 of converged |");
     println!("|---|---|---|---|");
     for law in LAW_COST_ORDER {
@@ -81,6 +107,15 @@ fn pareto(r: &CaseReport) {
         "{} — Pareto front (time vs error against the reference):\n",
         r.case.label()
     );
+    if let Ok(refc) = &r.reference {
+        if let ReferenceSource::Strip { levels, .. } = &refc.source {
+            let t: Vec<String> = levels
+                .iter()
+                .map(|l| format!("{}x{} {:.2} s", l.elements, l.thickness_elements, l.seconds))
+                .collect();
+            println!("Reference runs: {}.\n", t.join(", "));
+        }
+    }
     println!("| law | elements | element | unknowns | time (ms) | err (conv.) | err (ref.) |");
     println!("|---|---:|---|---:|---:|---:|---:|");
     let mut front: Vec<&Row> = r.rows.iter().filter(|x| x.pareto).collect();

@@ -1,16 +1,32 @@
 //! `softbeam bench`: the speed-accuracy trade on the representative scenes of issue 6, as a
 //! table with the Pareto front marked, an optional SVG of error against time, and the law and
-//! resolution that the `--tolerance` rule picks (`softbeam_bifurcation::tradeoff`).
+//! resolution that the `--tolerance` rule picks (`softbeam_bifurcation::tradeoff`). Every case
+//! prints its reference (the exact slab for critical loads, the converged plane-strain strip of
+//! the same scene for paths) with the reference's own error estimate.
 
 use crate::plot::colour;
 use plotters::prelude::*;
-use softbeam_bifurcation::tradeoff::{choose, study, Case, Choice, Row, RunError, LAW_COST_ORDER};
+use softbeam_bifurcation::tradeoff::{
+    choose, reference, strip_levels, study, Case, Choice, Reference, ReferenceError, Row,
+    LAW_COST_ORDER,
+};
 use softbeam_incremental::Resolution;
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// The representative cases: critical load pinned at L/H = 5 and 20, cantilever tip load
-/// F L^2/EI = 5 at L/H = 20, pinned post-buckling to theta0 = 90 degrees at L/H = 20.
+/// F L^2/EI = 5 at L/H = 20, post-buckling of the column between platens to a mid-span
+/// rotation of 90 degrees at L/H = 20.
+///
+/// The post-buckling case was the pinned column to an end rotation of 90 degrees. For every
+/// beam law the platen column is the same problem (the pinned column shifted by half a wave:
+/// converged values equal to 1e-10, measured for `timoshenko-exact`), but only the platen has
+/// an exact plane-strain counterpart (the slab's own boundary condition). The strip's pinned
+/// face holds one point of the face (`MidpointPinned`, a singular point force); measured on the
+/// exact half of the pinned column (pinned face + platen at the mid-span symmetry plane,
+/// L/H = 10), its `P / P_cr` at 90 degrees converges (order 2, 4 levels to 40 x 16 elements) to
+/// 1.37413, 5.5e-5 below the platen strip's 1.374208: the idealised pin moves the answer by
+/// about its own size, which the platen column does not need (README, `softbeam bench`).
 pub fn cases() -> Vec<Case> {
     vec![
         Case::CriticalPinned { slenderness: 5.0 },
@@ -19,7 +35,7 @@ pub fn cases() -> Vec<Case> {
             slenderness: 20.0,
             load_ei: 5.0,
         },
-        Case::PostBuckling {
+        Case::PlatenPostBuckling {
             slenderness: 20.0,
             theta0_deg: 90.0,
         },
@@ -49,13 +65,15 @@ pub fn resolutions(quick: bool) -> Vec<Resolution> {
 pub struct CaseReport {
     /// The case.
     pub case: Case,
+    /// Its reference (no rows when it failed).
+    pub reference: Result<Reference, ReferenceError>,
     /// Its rows.
     pub rows: Vec<Row>,
     /// Failed runs, as messages.
     pub failures: Vec<String>,
     /// The `--tolerance` choice, if asked: `Ok(None)` when no candidate meets the tolerance,
-    /// `Err` when the choice could not be made (its reference run failed).
-    pub choice: Option<Result<Option<Choice>, RunError>>,
+    /// `Err` when the choice could not be made (its reference failed).
+    pub choice: Option<Result<Option<Choice>, ReferenceError>>,
 }
 
 /// Runs the study of [`cases`] (each run timed as the best of `repeats`).
@@ -63,7 +81,8 @@ pub fn run(quick: bool, tolerance: Option<f64>, repeats: usize) -> Vec<CaseRepor
     run_cases(cases(), quick, tolerance, repeats)
 }
 
-/// Runs the study of the given cases (each run timed as the best of `repeats`).
+/// Runs the study of the given cases (each run timed as the best of `repeats`). The reference
+/// of a path case is the plane-strain strip on `tradeoff::strip_levels(case, quick)`.
 pub fn run_cases(
     cases: Vec<Case>,
     quick: bool,
@@ -76,30 +95,38 @@ pub fn run_cases(
         .map(|case| {
             let mut rows = Vec::new();
             let mut failures = Vec::new();
-            for law in LAW_COST_ORDER {
-                // Hermite elements ignore the degree: one run per element count.
-                let law_rs: Vec<Resolution> =
-                    if law.law().shear() == softbeam_model::Constraint::Fixed {
-                        let mut v: Vec<Resolution> = rs
-                            .iter()
-                            .map(|r| Resolution {
-                                elements: r.elements,
-                                order: 2,
-                            })
-                            .collect();
-                        v.dedup();
-                        v
-                    } else {
-                        rs.clone()
-                    };
-                let (r, f) = study(&case, &[law], &law_rs, repeats);
-                rows.extend(r);
-                failures.extend(f.into_iter().map(|e| e.to_string()));
+            let refc = reference(&case, &strip_levels(&case, quick));
+            if let Ok(refc) = &refc {
+                for law in LAW_COST_ORDER {
+                    // Hermite elements ignore the degree: one run per element count.
+                    let law_rs: Vec<Resolution> =
+                        if law.law().shear() == softbeam_model::Constraint::Fixed {
+                            let mut v: Vec<Resolution> = rs
+                                .iter()
+                                .map(|r| Resolution {
+                                    elements: r.elements,
+                                    order: 2,
+                                })
+                                .collect();
+                            v.dedup();
+                            v
+                        } else {
+                            rs.clone()
+                        };
+                    let (r, f) = study(&case, &[law], &law_rs, repeats, refc);
+                    rows.extend(r);
+                    failures.extend(f.into_iter().map(|e| e.to_string()));
+                }
+                softbeam_bifurcation::tradeoff::mark_pareto(&mut rows);
             }
-            softbeam_bifurcation::tradeoff::mark_pareto(&mut rows);
-            let choice = tolerance.map(|t| choose(&case, t, &LAW_COST_ORDER, &rs));
+            let choice = tolerance.map(|t| {
+                refc.as_ref()
+                    .map(|r| choose(&case, t, &LAW_COST_ORDER, &rs, r))
+                    .map_err(Clone::clone)
+            });
             CaseReport {
                 case,
+                reference: refc,
                 rows,
                 failures,
                 choice,
@@ -108,16 +135,20 @@ pub fn run_cases(
         .collect()
 }
 
-/// The CSV table (one row per run).
+/// The CSV table (one row per run; every row carries its case's reference and the
+/// reference's own relative error estimate).
 pub fn csv(reports: &[CaseReport]) -> String {
     let mut s = String::from(
-        "case,law,elements,order,unknowns,time_ms,value,error_converged,error_reference,pareto\n",
+        "case,law,elements,order,unknowns,time_ms,value,error_converged,error_reference,pareto,reference,reference_value,reference_error\n",
     );
     for r in reports {
+        let Ok(refc) = &r.reference else {
+            continue;
+        };
         for row in &r.rows {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{:.4},{:.12e},{:.3e},{:.3e},{}",
+                "{},{},{},{},{},{:.4},{:.12e},{:.3e},{:.3e},{},{},{:.12e},{:.3e}",
                 r.case.label(),
                 row.run.law,
                 row.run.resolution.elements,
@@ -127,7 +158,10 @@ pub fn csv(reports: &[CaseReport]) -> String {
                 row.run.value,
                 row.error_converged,
                 row.error_reference,
-                row.pareto
+                row.pareto,
+                refc.source_name(),
+                refc.value,
+                refc.error_estimate
             );
         }
     }
@@ -143,6 +177,19 @@ pub fn table(reports: &[CaseReport]) -> String {
             "{} — Pareto front (time vs error against the reference)",
             r.case.label()
         );
+        match &r.reference {
+            Ok(refc) => {
+                let _ = writeln!(
+                    s,
+                    "  reference: {} (value {:.9e})",
+                    refc.label(),
+                    refc.value
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(s, "  failed: {e}");
+            }
+        }
         let _ = writeln!(
             s,
             "  {:<20} {:>8} {:>5} {:>8} {:>10} {:>12} {:>12}",

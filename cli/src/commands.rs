@@ -798,6 +798,17 @@ pub fn bench(
             format!("error: --tolerance: no choice made: {}", failed.join("; ")),
         ));
     }
+    // Without a reference a case has no rows: the table says so, the exit status too.
+    let no_reference: Vec<String> = reports
+        .iter()
+        .filter_map(|r| match &r.reference {
+            Err(e) => Some(format!("{}: {e}", r.case.label())),
+            Ok(_) => None,
+        })
+        .collect();
+    if !no_reference.is_empty() {
+        return Err((1, format!("error: bench: {}", no_reference.join("; "))));
+    }
     Ok(())
 }
 

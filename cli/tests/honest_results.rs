@@ -379,7 +379,7 @@ fn library_mechanism_message_is_for_people() {
 
 /// `bench --tolerance`: a failed reference run was printed as "none of the candidates
 /// meets it". A case whose reference cannot be computed (here L/H = NaN: the slab refuses
-/// it, and so does the discretisation of the exact-thickness law) reports the failure.
+/// it) reports the failure.
 #[test]
 fn bench_choice_failure_is_reported_as_a_failure() {
     let reports = bench::run_cases(
@@ -394,7 +394,8 @@ fn bench_choice_failure_is_reported_as_a_failure() {
     let e = choice
         .as_ref()
         .expect_err("the reference cannot be computed");
-    assert!(e.to_string().contains("timoshenko-exact"), "{e}");
+    assert!(e.to_string().contains("exact slab's closed form"), "{e}");
+    assert!(reports[0].reference.is_err() && reports[0].rows.is_empty());
     let table = bench::table(&reports);
     assert!(table.contains("--tolerance choice failed: "), "{table}");
     assert!(!table.contains("none of the candidates"), "{table}");
