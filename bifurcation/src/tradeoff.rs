@@ -12,10 +12,11 @@
 //!
 //! [`choose`] is the documented rule behind `--tolerance`: split the tolerance evenly between
 //! model and discretisation error; among the laws whose converged result is within `tol / 2`
-//! of the reference, take the law and resolution with the fewest unknowns whose result is within
-//! `tol / 2` of that law's converged result. Splitting guarantees the total error but forgoes
-//! lucky cancellations of model and discretisation error (a coarse mesh of a stiff law can land
-//! closer to the reference than its converged result).
+//! of the reference (the reference's own error estimate counted against the law), take the law
+//! and resolution with the fewest unknowns whose result is within `tol / 2` of that law's
+//! converged result. Splitting guarantees the total error but forgoes lucky cancellations of
+//! model and discretisation error (a coarse mesh of a stiff law can land closer to the
+//! reference than its converged result).
 
 use crate::continuation::{
     switch_from_critical, Continuation, ContinuationOptions, MonitorBound, Quantity, StopReason,
@@ -545,11 +546,11 @@ pub struct Choice {
 }
 
 /// The `--tolerance` rule (module docs): among the laws whose converged result is within
-/// `tol / 2` of the reference, the law and resolution with the fewest unknowns whose result is
-/// within `tol / 2` of that law's converged result (ties: the cheaper law of
-/// [`LAW_COST_ORDER`]). The total error is then at most `tol` (up to the reference's own
-/// error estimate, which the choice reports beside it). `None` when no candidate meets both
-/// halves.
+/// `tol / 2` of the reference, counting the reference's own error estimate against the law
+/// (`|Q_law / Q_ref - 1| + e_ref <= tol / 2`, as the scene chooser's upper estimate does), the
+/// law and resolution with the fewest unknowns whose result is within `tol / 2` of that law's
+/// converged result (ties: the cheaper law of [`LAW_COST_ORDER`]). The total error is then at
+/// most `tol`. `None` when no candidate meets both halves.
 pub fn choose(
     case: &Case,
     tolerance: f64,
@@ -557,14 +558,14 @@ pub fn choose(
     resolutions: &[Resolution],
     reference: &Reference,
 ) -> Option<Choice> {
-    let reference = reference.value;
+    let (reference, reference_error) = (reference.value, reference.error_estimate);
     let finest = finest(resolutions);
     let mut best: Option<Choice> = None;
     for &law in LAW_COST_ORDER.iter().filter(|l| laws.contains(l)) {
         let Ok(conv) = run(case, law, finest, 1) else {
             continue;
         };
-        if (conv.value / reference - 1.0).abs() > 0.5 * tolerance {
+        if (conv.value / reference - 1.0).abs() + reference_error > 0.5 * tolerance {
             continue;
         }
         let mut by_cost: Vec<(usize, Resolution)> = resolutions
