@@ -7,11 +7,13 @@
 //!
 //! Runs the study of `softbeam bench --tolerance 1e-3` (`softbeam_cli::bench::run`: every
 //! discretisable law at 4-64 elements of degree 1-3, each run timed as the best of 3) and
-//! writes, per case, (1) the converged result of every law (its finest run), its model error
-//! against the reference and the cheapest resolution within `1e-4` of it, and the
-//! `--tolerance 1e-3` choice: deterministic, compared by `.ci/check-docs`; (2) inside a
-//! `<!-- timing -->` section, the Pareto front of wall time against error, whose rows depend
-//! on the machine's timings and are not compared.
+//! writes, per case, (1) the reference (the exact slab, or the plane-strain strip's finest
+//! level with its error estimate, every level's value and the observed order), the converged
+//! result of every law (its finest run), its model error against the reference and the
+//! cheapest resolution within `1e-4` of it, and the `--tolerance 1e-3` choice: deterministic,
+//! compared by `.ci/check-docs`; (2) inside a `<!-- timing -->` section, the strip levels'
+//! wall times and the Pareto front of wall time against error, which depend on the machine's
+//! timings and are not compared.
 
 use softbeam_bifurcation::tradeoff::{ReferenceSource, Row, LAW_COST_ORDER};
 use softbeam_cli::bench::{plot, run, CaseReport};
