@@ -366,10 +366,18 @@ pub const STRIP_BOUND_FACTOR: f64 = 2.0;
 
 /// The strip's mesh ladder of a case: the `--tolerance` chooser's nested meshes
 /// ([`reference_levels`]: `(2s, 2), (4s, 4), (8s, 8)` Q2 elements, `s = ceil(L/H)`), or with
-/// `quick` its two coarser levels only (the estimate is then not checked by an observed order).
+/// `quick` every level halved (`(s, 1), (2s, 2), (4s, 4)`: the reference is the full ladder's
+/// middle level, its estimate the change from the level below, the order still checked).
 pub fn strip_levels(case: &Case, quick: bool) -> Vec<(usize, usize)> {
     let levels = reference_levels(case.slenderness());
-    levels[..if quick { 2 } else { 3 }].to_vec()
+    if quick {
+        levels
+            .iter()
+            .map(|&(nx, ny)| ((nx / 2).max(1), (ny / 2).max(1)))
+            .collect()
+    } else {
+        levels.to_vec()
+    }
 }
 
 fn has_bonded_face(sc: &Scene) -> bool {

@@ -222,9 +222,9 @@ fn tolerance_rule_matches_a_brute_force_search() {
     assert!(chosen >= 6, "{chosen}");
 }
 
-/// The strip reference of a path case (issue 10): the estimate of the two-level (`--quick`)
-/// ladder covers the change to the next, finer level, and the three-level reference's own
-/// estimate is smaller. On the bonded cantilever, whose singular corners make it the slowest
+/// The strip reference of a path case (issue 10): the estimate of the halved (`--quick`)
+/// ladder covers the change to the next, finer level, and the full ladder's own estimate is
+/// smaller. On the bonded cantilever, whose singular corners make it the slowest
 /// to converge of the bench's cases (measured: observed order 0.85 on 40x2, 80x4, 160x8).
 /// Measured: quick estimate 1.4e-4 against a change of 3.9e-5 to 160x8 (margin 3.6); the
 /// three-level estimate 7.8e-5 (true error about 2.2e-5 by a 320x16 run, not repeated here: it
@@ -248,8 +248,17 @@ fn strip_reference_estimate_covers_the_next_level() {
     assert_eq!(runs.len(), 3);
     assert!(runs.iter().all(|l| l.grading == 8.0), "{runs:?}");
     assert!(*observed_order >= STRIP_MIN_ORDER, "{full:?}");
+    assert_eq!(strip_levels(&case, true), vec![(20, 1), (40, 2), (80, 4)]);
     let quick = reference(&case, &strip_levels(&case, true)).unwrap();
     assert_eq!(quick.value, runs[1].value, "the same run");
+    let ReferenceSource::Strip {
+        observed_order: quick_order,
+        ..
+    } = quick.source
+    else {
+        panic!("{quick:?}: not the strip");
+    };
+    assert!(quick_order >= STRIP_MIN_ORDER, "{quick:?}");
     let change = (quick.value / full.value - 1.0).abs();
     assert!(
         change <= quick.error_estimate,

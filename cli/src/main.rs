@@ -145,7 +145,7 @@ enum Command {
     /// The speed-accuracy trade: every law and resolution on representative scenes, timed and
     /// compared with the converged result and a reference; the Pareto front.
     #[command(
-        after_help = "Examples:\n  softbeam bench --quick\n  softbeam bench --tolerance 1e-3 --plot pareto.svg\n  softbeam bench --format csv --out tradeoff.csv\n\nCases: critical load pinned L/H = 5 and 20; cantilever tip load F L^2/EI = 5 (L/H = 20);\npost-buckling between platens to a mid-span rotation of 90 deg (L/H = 20). Reference, printed\nwith its own error estimate: the exact slab for critical loads, the converged plane-strain\nstrip of the same scene otherwise (2s x 2, 4s x 4, 8s x 8 Q2 elements, s = ceil(L/H), graded\n8:1 towards bonded faces; --quick: the two coarser). --tolerance T prints the law and\nresolution the rule picks: model and discretisation error each within T/2, fewest unknowns."
+        after_help = "Examples:\n  softbeam bench --quick\n  softbeam bench --tolerance 1e-3 --plot pareto.svg\n  softbeam bench --format csv --out tradeoff.csv\n\nCases: critical load pinned L/H = 5 and 20; cantilever tip load F L^2/EI = 5 (L/H = 20);\npost-buckling between platens to a mid-span rotation of 90 deg (L/H = 20). Reference, printed\nwith its own error estimate: the exact slab for critical loads, the converged plane-strain\nstrip of the same scene otherwise (2s x 2, 4s x 4, 8s x 8 Q2 elements, s = ceil(L/H), graded\n8:1 towards bonded faces; --quick: each level halved). --tolerance T prints the law and\nresolution the rule picks: model and discretisation error each within T/2, fewest unknowns."
     )]
     Bench {
         /// Fewer resolutions (4, 8, 16 quadratic elements) and a coarser strip reference for a
