@@ -51,8 +51,9 @@ pub fn lagrange_nodes(b: &[f64], k: usize) -> Vec<f64> {
     let mut x = Vec::with_capacity(k * b.len().saturating_sub(1) + 1);
     for w in b.windows(2) {
         x.push(w[0]);
+        // ((k - i) X_a + i X_b) / k: at k = 2 the midpoint (X_a + X_b) / 2, to the bit.
         for i in 1..k {
-            x.push(w[0] + (w[1] - w[0]) * i as f64 / k as f64);
+            x.push(((k - i) as f64 * w[0] + i as f64 * w[1]) / k as f64);
         }
     }
     if let Some(last) = b.last() {

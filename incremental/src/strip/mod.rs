@@ -117,6 +117,22 @@ pub fn spurious_onset_strain(order: usize, aspect: f64) -> f64 {
     at(n - 1)
 }
 
+/// The closed Newton-Cotes weights of degree `k` on `[0, 1]` (`int_0^1 N_a`, `N_a` the Lagrange
+/// basis on `k + 1` equally spaced nodes), `k = 2, 3, 4`.
+pub fn newton_cotes(k: usize) -> Vec<f64> {
+    match k {
+        2 => vec![1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0],
+        3 => vec![1.0 / 8.0, 3.0 / 8.0, 3.0 / 8.0, 1.0 / 8.0],
+        _ => vec![
+            7.0 / 90.0,
+            32.0 / 90.0,
+            12.0 / 90.0,
+            32.0 / 90.0,
+            7.0 / 90.0,
+        ],
+    }
+}
+
 /// Largest grading ratio.
 pub const MAX_GRADING: f64 = 1e4;
 
@@ -1043,17 +1059,13 @@ impl StripDiscretisation {
         let nrow = self.ys.len();
         let ncol = self.xs.len();
         let last = ncol - 1;
-        // Nodal weights int N_a / h of the 1-D Lagrange element of degree k on its k + 1 nodes
-        // (Simpson's h (1, 4, 1) / 6 at k = 2); (k + 1)-point Gauss is exact.
+        // Nodal weights int N_a / h of the 1-D Lagrange element of degree k on its k + 1
+        // equally spaced nodes: the closed Newton-Cotes weights (Simpson's (1, 4, 1) / 6, the
+        // 3/8 rule, Boole's (7, 32, 12, 32, 7) / 90), written out so that Q2 loads are exact
+        // to the last bit (`strip::tests` checks them against Gauss integration).
         let k = self.config.order;
+        let simpson = newton_cotes(k);
         let (gx, gw) = crate::quadrature::gauss_legendre(k + 1);
-        let mut simpson = vec![0.0; k + 1];
-        for (xi, w) in gx.iter().zip(&gw) {
-            let (n, _) = crate::shape::lagrange(k, *xi);
-            for (a, na) in n.iter().enumerate() {
-                simpson[a] += 0.5 * w * na;
-            }
-        }
         let hy = 1.0 / (s * self.config.ny as f64);
         for (load, fx) in &self.config.loads {
             if *fx != fixed {

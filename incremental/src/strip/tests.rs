@@ -932,3 +932,21 @@ fn no_spurious_mode_before_the_tabulated_onset() {
         }
     }
 }
+
+#[test]
+fn newton_cotes_weights_are_the_integrals_of_the_lagrange_basis() {
+    // (k + 1)-point Gauss integrates the degree-k basis exactly: 1e-15 is round-off.
+    for k in 2..=element::MAX_ORDER {
+        let (gx, gw) = crate::quadrature::gauss_legendre(k + 1);
+        let mut w = vec![0.0; k + 1];
+        for (xi, g) in gx.iter().zip(&gw) {
+            let (n, _) = crate::shape::lagrange(k, *xi);
+            for (a, na) in n.iter().enumerate() {
+                w[a] += 0.5 * g * na;
+            }
+        }
+        for (a, b) in w.iter().zip(newton_cotes(k)) {
+            assert!((a - b).abs() < 1e-15, "k {k}: {a} vs {b}");
+        }
+    }
+}
