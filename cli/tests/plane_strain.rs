@@ -321,3 +321,34 @@ fn thickness_elements_flag_is_checked_and_named() {
         "resolution.order",
     );
 }
+
+#[test]
+fn a_q4_spurious_mode_is_not_verified_although_its_stretch_is_mild() {
+    // Q4 on 6 x 4 elements between platens at L/H = 2 (aspect 1.33): the search's first index
+    // rise is the element's spurious mode at strain 0.156, 32 % below the slab's load (mode 1
+    // at strain 0.206). The fixed stretch-0.8 rule of the Q2 element called it "ok"; the
+    // onset measured for Q4 at this aspect (0.1375) does not.
+    let o = bin(&[
+        "critical",
+        "--model",
+        "plane-strain",
+        "--bc",
+        "pinned",
+        "--slenderness",
+        "2",
+        "--order",
+        "4",
+        "--elements",
+        "6",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let err = v["error_vs_slab"].as_f64().unwrap();
+    assert!(err < -0.2, "the spurious point itself: {err}");
+    let outcome = v["outcome"].as_str().unwrap();
+    assert!(
+        outcome.starts_with("NOT verified: mode 1 at strain 0.15"),
+        "{outcome}"
+    );
+}
