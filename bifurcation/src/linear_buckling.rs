@@ -189,6 +189,14 @@ pub fn linear_buckling_to(
         Ok((mus, x))
     };
     let m = (count + 4).min(n);
+    let constrained = d.constraint_count() > 0;
+    let run = |shift: f64| {
+        if constrained {
+            run_unsymmetric(&f0, &neg_kg, n, (count + 4).min(n), count, rtol, shift)
+        } else {
+            run(shift)
+        }
+    };
     let (mut mus, mut x) = run(0.0)?;
     let mu_min = mus.iter().cloned().fold(f64::INFINITY, f64::min);
     let mu_pos = mus.iter().cloned().fold(0.0f64, f64::max);
@@ -214,4 +222,123 @@ pub fn linear_buckling_to(
         return Err(LinearBucklingError::NoBuckling);
     }
     Ok(out)
+}
+
+/// Subspace iteration for a problem with constraints (a saddle-point `K0`, e.g. the strip's
+/// pressure multipliers): `K0` is indefinite, so the `K0` inner product of the symmetric
+/// variant is not a norm (measured on the strip, Q4 8 x 8: every image had a non-positive
+/// `K0` "norm", so the basis was refilled at random each sweep and 92 sweeps were needed).
+/// Here the basis is orthonormal in the Euclidean inner product and the Ritz values are the
+/// eigenvalues of the (unsymmetric) `m x m` projection `H = X^T (K0^-1 (-KG) + c I) X`; each
+/// Ritz vector is the null vector of `H - lambda I` (smallest singular vector). The physical
+/// eigenvalues are real; a complex pair among the wanted ones is not converged yet. Cost per
+/// sweep: `m` banded solves and two band products each, plus `O(m^3)`.
+/// Returns `(mu, vectors)`, `mu` in decreasing order (unshifted).
+fn run_unsymmetric(
+    f0: &Factor,
+    neg_kg: &dyn Fn(&[f64]) -> Vec<f64>,
+    n: usize,
+    m: usize,
+    count: usize,
+    rtol: f64,
+    shift: f64,
+) -> Result<(Vec<f64>, Vec<Vec<f64>>), LinearBucklingError> {
+    let orthonormalise = |v: &mut Vec<Vec<f64>>, sweep: usize| {
+        for j in 0..v.len() {
+            for _ in 0..2 {
+                for k in 0..j {
+                    let c = dot(&v[j], &v[k]);
+                    let (a, b) = v.split_at_mut(j);
+                    for (bi, ai) in b[0].iter_mut().zip(&a[k]) {
+                        *bi -= c * ai;
+                    }
+                }
+            }
+            let nrm = dot(&v[j], &v[j]).sqrt();
+            if !(nrm.is_finite() && nrm > 1e-300) {
+                v[j] = (0..n)
+                    .map(|i| ((i as f64 + 3.0) * (j + sweep + 2) as f64 * 0.414_213).sin())
+                    .collect();
+                let nrm = dot(&v[j], &v[j]).sqrt();
+                v[j].iter_mut().for_each(|a| *a /= nrm);
+            } else {
+                v[j].iter_mut().for_each(|a| *a /= nrm);
+            }
+        }
+    };
+    let mut x: Vec<Vec<f64>> = (0..m)
+        .map(|j| {
+            (0..n)
+                .map(|i| ((i as f64 + 1.0) * (j as f64 + 1.0) * 0.618_034).sin())
+                .collect()
+        })
+        .collect();
+    orthonormalise(&mut x, 0);
+    let mut mus = vec![0.0; m];
+    // The last sweep's Ritz images `Y s_i`, one per Ritz value (not orthogonalised: the modes).
+    let mut ritz: Vec<Vec<f64>> = Vec::new();
+    for sweep in 0..500 {
+        let y: Vec<Vec<f64>> = x
+            .iter()
+            .map(|v| {
+                f0.solve(&neg_kg(v)).map(|mut y| {
+                    y.iter_mut().zip(v).for_each(|(yi, vi)| *yi += shift * vi);
+                    y
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        let h = DMatrix::from_fn(m, m, |i, j| dot(&x[i], &y[j]));
+        let ev = h.complex_eigenvalues();
+        let mut lams: Vec<(f64, f64)> = ev.iter().map(|z| (z.re, z.im)).collect();
+        lams.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap_or(std::cmp::Ordering::Equal));
+        let scale = lams.iter().fold(0.0f64, |a, l| a.max(l.0.abs()));
+        // Ritz vectors (in the basis X) of the real eigenvalues; a complex one keeps its real
+        // part's null vector of the real shifted matrix (approximate, refined next sweep).
+        let mut next: Vec<Vec<f64>> = Vec::with_capacity(m);
+        for &(lam, _) in &lams {
+            let mut a = h.clone();
+            for i in 0..m {
+                a[(i, i)] -= lam;
+            }
+            let svd = a.svd(false, true);
+            let s = match svd.v_t {
+                Some(vt) => {
+                    let k = (0..m)
+                        .min_by(|&i, &j| {
+                            svd.singular_values[i]
+                                .partial_cmp(&svd.singular_values[j])
+                                .unwrap_or(std::cmp::Ordering::Equal)
+                        })
+                        .unwrap_or(0);
+                    vt.row(k).transpose()
+                }
+                None => nalgebra::DVector::from_element(m, 0.0),
+            };
+            // The image T (X s) = Y s: one power step further than the Ritz vector X s.
+            let mut v = vec![0.0; n];
+            for (r, yr) in y.iter().enumerate() {
+                let w = s[r];
+                for (vi, yi) in v.iter_mut().zip(yr) {
+                    *vi += w * yi;
+                }
+            }
+            next.push(v);
+        }
+        ritz = next.clone();
+        orthonormalise(&mut next, sweep + 1);
+        x = next;
+        let new_mus: Vec<f64> = lams.iter().map(|l| l.0 - shift).collect();
+        let real = lams
+            .iter()
+            .take(count.min(m))
+            .all(|l| l.1.abs() <= 1e-8 * scale.max(1e-300));
+        let done = real
+            && (0..count.min(m))
+                .all(|i| (new_mus[i] - mus[i]).abs() <= rtol * new_mus[i].abs().max(1e-300));
+        mus = new_mus;
+        if done && sweep > 2 {
+            break;
+        }
+    }
+    Ok((mus, ritz))
 }

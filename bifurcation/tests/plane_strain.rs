@@ -139,3 +139,90 @@ fn the_two_parameter_curve_rebuilds_the_strip_at_each_slenderness() {
     }
     assert!(curve.points.last().unwrap().s > 5.0);
 }
+
+/// The stability index of the linearised pencil `K0 + p KG` (negative pivots minus the
+/// pressure dofs), `KG` by the same central difference along the linear pre-buckling state
+/// as `linear_buckling` (an independent assembly of the pencil, factored by the banded
+/// `LDL^T`).
+fn pencil_index(d: &Discretisation, p: f64) -> usize {
+    let need = softbeam_incremental::Need {
+        residual: false,
+        tangent: true,
+    };
+    let n = d.ndof();
+    let k = |u: &[f64], q: f64| d.evaluate(u, q, need).unwrap().tangent.unwrap();
+    let k0 = k(&vec![0.0; n], 0.0);
+    let f_ref: Vec<f64> = d
+        .load_derivative(&vec![0.0; n])
+        .iter()
+        .map(|v| -v)
+        .collect();
+    let u1 = k0.ldlt().unwrap().solve(&f_ref);
+    let h = 1e-6 / u1.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    let kp = k(&u1.iter().map(|v| h * v).collect::<Vec<_>>(), h);
+    let km = k(&u1.iter().map(|v| -h * v).collect::<Vec<_>>(), -h);
+    let mut m = k0.clone();
+    for j in 0..n {
+        let col = m.band_column_mut(j);
+        for (r, c) in col.iter_mut().enumerate() {
+            let i = j + r;
+            if i < n {
+                *c += p * (kp.get(i, j) - km.get(i, j)) / (2.0 * h);
+            }
+        }
+    }
+    m.ldlt().unwrap().inertia().0 - d.constraint_count()
+}
+
+#[test]
+fn linearised_buckling_of_the_strip_brackets_its_pencil_index() {
+    // The strip's K0 is a saddle point (pressure multipliers), so linear_buckling uses the
+    // unsymmetric Rayleigh-Ritz variant. Its loads must be where the index of K0 + p KG rises
+    // by one: within 1e-3 either side (the estimate's tolerance is 1e-4 on the loads). The
+    // symmetric variant gave p = 109 for the first load at L/H = 2 on Q4 4 x 8 elements (the
+    // pencil's is 1.73) after 6 s.
+    for (s, nx, ny, order) in [
+        (5.0, 10usize, 2usize, 2usize),
+        (5.0, 4, 4, 4),
+        (2.0, 4, 8, 4),
+    ] {
+        let mut d = platen_column(s, nx, ny);
+        if order != 2 {
+            let mut sc = d.scene().clone();
+            sc.resolution.order = order;
+            d = Discretisation::plane_strain(
+                &sc,
+                StripResolution {
+                    thickness_elements: ny,
+                    grading: 1.0,
+                },
+            )
+            .unwrap();
+        }
+        let modes = softbeam_bifurcation::linear_buckling::linear_buckling_to(&d, 2, 1e-4)
+            .expect("estimates");
+        assert_eq!(modes.len(), 2);
+        if s == 2.0 {
+            // Here the pencil's lowest pair is within 1e-3 of each other (index 0 -> 2 across
+            // the first estimate, 4 at 1.1 p, 8 at 1.5 p: the element's spurious modes), so
+            // only the first load is checked: no eigenvalue below it, one or more just above.
+            assert_eq!(pencil_index(&d, modes[0].p * (1.0 - 1e-3)), 0);
+            assert!(pencil_index(&d, modes[0].p * (1.0 + 1e-3)) >= 1);
+            continue;
+        }
+        for (i, m) in modes.iter().enumerate() {
+            assert_eq!(
+                pencil_index(&d, m.p * (1.0 - 1e-3)),
+                i,
+                "Q{order} mode {}",
+                i + 1
+            );
+            assert_eq!(
+                pencil_index(&d, m.p * (1.0 + 1e-3)),
+                i + 1,
+                "Q{order} mode {}",
+                i + 1
+            );
+        }
+    }
+}
