@@ -253,7 +253,7 @@ pub fn evaluate_discrete(
         }
         Model::PlaneStrain => {
             let ny = softbeam_incremental::StripResolution::default().thickness_elements;
-            return plane_strain_discrete(bc, slenderness, mode, resolution, ny);
+            return evaluate_plane_strain(bc, slenderness, mode, resolution, ny);
         }
         Model::Law(k) => k,
     };
@@ -288,16 +288,6 @@ pub fn strip_critical_note(mode: usize, a: f64, onset: Option<f64>) -> Option<St
 /// compressive dead traction; `thickness_elements` across the thickness (`resolution.order`
 /// is the element degree, 2..=4).
 pub fn evaluate_plane_strain(
-    bc: Support,
-    slenderness: f64,
-    mode: u32,
-    resolution: Resolution,
-    thickness_elements: usize,
-) -> Result<Record, DiscreteError> {
-    plane_strain_discrete(bc, slenderness, mode, resolution, thickness_elements)
-}
-
-fn plane_strain_discrete(
     bc: Support,
     slenderness: f64,
     mode: u32,
