@@ -3,7 +3,7 @@
 //! slab's closed-form critical loads (theory Sec. 9), modes 1-3 at `L/H = 2, 3, 5, 10, 20`, at
 //! the named resolutions, and the observed convergence order of each element degree.
 //!
-//! `cargo run --release -p softbeam-tests --example slab_table` (about a minute on 2 cores).
+//! `cargo run --release -p softbeam-tests --example slab_table` (about 20 s on 2 cores).
 //! Exits 1, naming the case, when a case listed as reachable misses `1e-7`, when a point is
 //! labelled otherwise than its strain and the element's tabulated spurious onset say, or when
 //! an element degree does not converge at order `2k - 1/2` or better.
