@@ -17,7 +17,11 @@ fn main() -> ExitCode {
     let a: Vec<String> = std::env::args().skip(1).collect();
     let num = |i: usize, d: f64| a.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(d);
     let (s, mode) = (num(0, 5.0), num(1, 2.0) as usize);
-    let (order, nx, ny) = (num(2, 4.0) as usize, num(3, 8.0) as usize, num(4, 8.0) as usize);
+    let (order, nx, ny) = (
+        num(2, 4.0) as usize,
+        num(3, 8.0) as usize,
+        num(4, 8.0) as usize,
+    );
     let scene = Scene {
         law: softbeam_model::LawKind::TimoshenkoExact,
         slenderness: s,
