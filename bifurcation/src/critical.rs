@@ -392,6 +392,16 @@ fn fast_search(
         };
         let (point, t, _) = fast::newton_point(d, start, max_load, opts, stats)
             .map_err(|e| format!("{prefix}from the linearised estimate p = {:e}: {e}", est.p))?;
+        // The path tangent at a bifurcation is orthogonal to the mode in exact arithmetic (the
+        // fast path requires the mode orthogonal to the load); next to the singular tangent
+        // it carries an amplified round-off component along the mode (on the strip predicted
+        // stretches of -1e6 were measured), so that component is removed before predicting.
+        let along: f64 = t.iter().zip(&point.mode).map(|(a, b)| a * b).sum();
+        let t: Vec<f64> = t
+            .iter()
+            .zip(&point.mode)
+            .map(|(a, b)| a - along * b)
+            .collect();
         points.push(point);
         tangent = Some(t);
     }
