@@ -226,3 +226,34 @@ fn linearised_buckling_of_the_strip_brackets_its_pencil_index() {
         }
     }
 }
+
+#[test]
+fn the_fast_path_finds_the_strips_third_mode_from_the_second() {
+    // L/H = 20 between platens, Q4 on 16 x 4 elements: the third point is predicted from the
+    // second along its path tangent. With the tangent's round-off component along the mode
+    // left in, the prediction inverted an element (stretch -2.6e5) and the scan took over
+    // (112 factorisations); without it Newton confirms all three (15 factorisations). The
+    // loads are the slab's to 1e-7 (docs/slab.md: <= 8.7e-10 here).
+    let mut sc = platen_column(20.0, 16, 4).scene().clone();
+    sc.resolution.order = 4;
+    let d = Discretisation::plane_strain(
+        &sc,
+        StripResolution {
+            thickness_elements: 4,
+            grading: 1.0,
+        },
+    )
+    .unwrap();
+    let r = critical_points(&d, 3, &CriticalOptions::default()).unwrap();
+    assert_eq!(
+        r.method,
+        softbeam_bifurcation::critical::SearchMethod::Newton,
+        "{:?}",
+        r.method
+    );
+    assert!(r.stats.factorisations < 40, "{}", r.stats.factorisations);
+    for (i, c) in r.points.iter().enumerate() {
+        let slab = slab_critical(ColumnSupports::Pinned, 20.0, i as u32 + 1).unwrap();
+        assert!((c.p / slab.load - 1.0).abs() < 1e-7, "mode {}: {}", i + 1, c.p);
+    }
+}
