@@ -254,6 +254,11 @@ fn the_fast_path_finds_the_strips_third_mode_from_the_second() {
     assert!(r.stats.factorisations < 40, "{}", r.stats.factorisations);
     for (i, c) in r.points.iter().enumerate() {
         let slab = slab_critical(ColumnSupports::Pinned, 20.0, i as u32 + 1).unwrap();
-        assert!((c.p / slab.load - 1.0).abs() < 1e-7, "mode {}: {}", i + 1, c.p);
+        assert!(
+            (c.p / slab.load - 1.0).abs() < 1e-7,
+            "mode {}: {}",
+            i + 1,
+            c.p
+        );
     }
 }
