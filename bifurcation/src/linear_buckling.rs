@@ -107,28 +107,13 @@ pub fn linear_buckling_to(
     // largest positive mu, but -KG is indefinite (the finite-strain laws stiffen in
     // compression), so large negative mu can dominate: a first pass with c = 0 finds the most
     // negative Ritz value mu_min and, if it competes, a second pass shifts by c = 1.5 |mu_min|.
-    let run = |shift: f64| -> Result<(Vec<f64>, Vec<Vec<f64>>), LinearBucklingError> {
-        let m = (count + 4).min(n);
-        let mut x: Vec<Vec<f64>> = (0..m)
-            .map(|j| {
-                (0..n)
-                    .map(|i| ((i as f64 + 1.0) * (j as f64 + 1.0) * 0.618_034).sin())
-                    .collect()
-            })
-            .collect();
+    let m = (count + 4).min(n);
+    let symmetric = |shift: f64| -> Result<(Vec<f64>, Vec<Vec<f64>>), LinearBucklingError> {
+        let mut x: Vec<Vec<f64>> = (0..m).map(|j| start_vector(n, j)).collect();
         let mut mus = vec![0.0; m];
         let k0_inner = |a: &[f64], b: &[f64]| dot(a, &k0.mul_vec(b));
         for sweep in 0..500 {
-            let mut y: Vec<Vec<f64>> = x
-                .iter()
-                .map(|v| {
-                    f0.solve(&neg_kg(v)).map(|mut y| {
-                        // Shifted operator K0^-1 (-KG) + c I: same eigenvectors, eigenvalues mu + c.
-                        y.iter_mut().zip(v).for_each(|(yi, vi)| *yi += shift * vi);
-                        y
-                    })
-                })
-                .collect::<Result<_, _>>()?;
+            let mut y = shifted_images(&f0, &neg_kg, &x, shift)?;
             // K0-orthonormalise (twice); a vector that vanishes (a direction -KG does not see) is
             // replaced by a fresh one, so the Ritz basis keeps full rank.
             // ky[k] = K0 y[k] of the vectors already done: one K0 product per vector.
@@ -146,9 +131,7 @@ pub fn linear_buckling_to(
                 let nrm = k0_inner(&y[j], &y[j]).max(0.0).sqrt();
                 let scale = norm_inf(&y[j]);
                 if nrm.is_nan() || nrm <= 1e-10 * scale.max(1e-300) || !nrm.is_finite() {
-                    y[j] = (0..n)
-                        .map(|i| ((i as f64 + 3.0) * (j + sweep + 2) as f64 * 0.414_213).sin())
-                        .collect();
+                    y[j] = refill_vector(n, j, sweep);
                     let nrm = k0_inner(&y[j], &y[j]).sqrt();
                     y[j].iter_mut().for_each(|v| *v /= nrm);
                 } else {
@@ -168,19 +151,9 @@ pub fn linear_buckling_to(
             let new_mus: Vec<f64> = order.iter().map(|&k| eig.eigenvalues[k]).collect();
             x = order
                 .iter()
-                .map(|&k| {
-                    let mut v = vec![0.0; n];
-                    for (r, yr) in y.iter().enumerate() {
-                        let w = eig.eigenvectors[(r, k)];
-                        for (vi, yi) in v.iter_mut().zip(yr) {
-                            *vi += w * yi;
-                        }
-                    }
-                    v
-                })
+                .map(|&k| combine(&y, |r| eig.eigenvectors[(r, k)]))
                 .collect();
-            let done = (0..count.min(m))
-                .all(|i| (new_mus[i] - mus[i]).abs() <= rtol * new_mus[i].abs().max(1e-300));
+            let done = converged(&new_mus, &mus, count.min(m), rtol);
             mus = new_mus;
             if done && sweep > 2 {
                 break;
@@ -188,13 +161,12 @@ pub fn linear_buckling_to(
         }
         Ok((mus, x))
     };
-    let m = (count + 4).min(n);
     let constrained = d.constraint_count() > 0;
     let run = |shift: f64| {
         if constrained {
-            run_unsymmetric(&f0, &neg_kg, n, (count + 4).min(n), count, rtol, shift)
+            run_unsymmetric(&f0, &neg_kg, n, m, count, rtol, shift)
         } else {
-            run(shift)
+            symmetric(shift)
         }
     };
     let (mut mus, mut x) = run(0.0)?;
@@ -204,7 +176,6 @@ pub fn linear_buckling_to(
     {
         (mus, x) = run(1.5 * (-mu_min))?;
     }
-    let _ = m;
     let out: Vec<LinearBucklingMode> = mus
         .iter()
         .zip(&x)
@@ -256,9 +227,7 @@ fn run_unsymmetric(
             }
             let nrm = dot(&v[j], &v[j]).sqrt();
             if !(nrm.is_finite() && nrm > 1e-300) {
-                v[j] = (0..n)
-                    .map(|i| ((i as f64 + 3.0) * (j + sweep + 2) as f64 * 0.414_213).sin())
-                    .collect();
+                v[j] = refill_vector(n, j, sweep);
                 let nrm = dot(&v[j], &v[j]).sqrt();
                 v[j].iter_mut().for_each(|a| *a /= nrm);
             } else {
@@ -266,27 +235,13 @@ fn run_unsymmetric(
             }
         }
     };
-    let mut x: Vec<Vec<f64>> = (0..m)
-        .map(|j| {
-            (0..n)
-                .map(|i| ((i as f64 + 1.0) * (j as f64 + 1.0) * 0.618_034).sin())
-                .collect()
-        })
-        .collect();
+    let mut x: Vec<Vec<f64>> = (0..m).map(|j| start_vector(n, j)).collect();
     orthonormalise(&mut x, 0);
     let mut mus = vec![0.0; m];
     // The last sweep's Ritz images `Y s_i`, one per Ritz value (not orthogonalised: the modes).
     let mut ritz: Vec<Vec<f64>> = Vec::new();
     for sweep in 0..500 {
-        let y: Vec<Vec<f64>> = x
-            .iter()
-            .map(|v| {
-                f0.solve(&neg_kg(v)).map(|mut y| {
-                    y.iter_mut().zip(v).for_each(|(yi, vi)| *yi += shift * vi);
-                    y
-                })
-            })
-            .collect::<Result<_, _>>()?;
+        let y = shifted_images(f0, neg_kg, &x, shift)?;
         let h = DMatrix::from_fn(m, m, |i, j| dot(&x[i], &y[j]));
         let ev = h.complex_eigenvalues();
         let mut lams: Vec<(f64, f64)> = ev.iter().map(|z| (z.re, z.im)).collect();
@@ -315,14 +270,7 @@ fn run_unsymmetric(
                 None => nalgebra::DVector::from_element(m, 0.0),
             };
             // The image T (X s) = Y s: one power step further than the Ritz vector X s.
-            let mut v = vec![0.0; n];
-            for (r, yr) in y.iter().enumerate() {
-                let w = s[r];
-                for (vi, yi) in v.iter_mut().zip(yr) {
-                    *vi += w * yi;
-                }
-            }
-            next.push(v);
+            next.push(combine(&y, |r| s[r]));
         }
         ritz = next.clone();
         orthonormalise(&mut next, sweep + 1);
@@ -332,13 +280,61 @@ fn run_unsymmetric(
             .iter()
             .take(count.min(m))
             .all(|l| l.1.abs() <= 1e-8 * scale.max(1e-300));
-        let done = real
-            && (0..count.min(m))
-                .all(|i| (new_mus[i] - mus[i]).abs() <= rtol * new_mus[i].abs().max(1e-300));
+        let done = real && converged(&new_mus, &mus, count.min(m), rtol);
         mus = new_mus;
         if done && sweep > 2 {
             break;
         }
     }
     Ok((mus, ritz))
+}
+
+/// The `j`-th deterministic start vector of the subspace (length `n`).
+fn start_vector(n: usize, j: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| ((i as f64 + 1.0) * (j as f64 + 1.0) * 0.618_034).sin())
+        .collect()
+}
+
+/// A fresh vector for basis slot `j` at `sweep`, replacing one that vanished.
+fn refill_vector(n: usize, j: usize, sweep: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| ((i as f64 + 3.0) * (j + sweep + 2) as f64 * 0.414_213).sin())
+        .collect()
+}
+
+/// The images `K0^-1 (-KG) x + c x` of the basis (shifted operator: same eigenvectors,
+/// eigenvalues `mu + c`): one banded solve and the two band products of `-KG` per vector.
+fn shifted_images(
+    f0: &Factor,
+    neg_kg: &dyn Fn(&[f64]) -> Vec<f64>,
+    x: &[Vec<f64>],
+    shift: f64,
+) -> Result<Vec<Vec<f64>>, LinearBucklingError> {
+    x.iter()
+        .map(|v| {
+            f0.solve(&neg_kg(v)).map(|mut y| {
+                y.iter_mut().zip(v).for_each(|(yi, vi)| *yi += shift * vi);
+                y
+            })
+        })
+        .collect::<Result<_, _>>()
+        .map_err(LinearBucklingError::from)
+}
+
+/// `sum_r w(r) y_r`.
+fn combine(y: &[Vec<f64>], w: impl Fn(usize) -> f64) -> Vec<f64> {
+    let mut v = vec![0.0; y.first().map_or(0, Vec::len)];
+    for (r, yr) in y.iter().enumerate() {
+        let c = w(r);
+        for (vi, yi) in v.iter_mut().zip(yr) {
+            *vi += c * yi;
+        }
+    }
+    v
+}
+
+/// Whether the first `count` Ritz values changed by at most `rtol` (relative) in a sweep.
+fn converged(new: &[f64], old: &[f64], count: usize, rtol: f64) -> bool {
+    (0..count).all(|i| (new[i] - old[i]).abs() <= rtol * new[i].abs().max(1e-300))
 }
