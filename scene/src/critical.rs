@@ -340,21 +340,18 @@ fn discrete_record(
                 Some(c) => match unrepresentable(c.p, slenderness, mode) {
                     Some(why) => (None, None, None, why),
                     // strain_mid is 1 - a without cancellation (1 - stretch would lose it
-                    // at large L/H). A strip point past 20% compression is not verified.
+                    // at large L/H). A point past the discretisation's spurious
+                    // onset (the strip's elements) is not verified.
                     None => (
                         finite(c.stretch_mid),
                         finite(c.strain_mid),
                         finite(c.p),
-                        (model == Model::PlaneStrain)
-                            .then(|| {
-                                strip_critical_note(
-                                    mode as usize,
-                                    c.stretch_mid,
-                                    d.spurious_onset_strain(),
-                                )
-                            })
-                            .flatten()
-                            .unwrap_or_else(|| "ok".to_string()),
+                        strip_critical_note(
+                            mode as usize,
+                            c.stretch_mid,
+                            d.spurious_onset_strain(),
+                        )
+                        .unwrap_or_else(|| "ok".to_string()),
                     ),
                 },
                 None => {

@@ -495,7 +495,8 @@ impl Plan {
             );
             found.truncate(i);
         }
-        if outcome == "ok" && self.model == Model::PlaneStrain {
+        // Past the discretisation's spurious onset (the strip's elements; none for beams).
+        if outcome == "ok" {
             if let Some(note) = found
                 .iter()
                 .enumerate()

@@ -1067,6 +1067,7 @@ impl SceneFile {
         let r = &self.resolution;
         let plane_strain = model == Model::PlaneStrain;
         let (elements, strip) = if plane_strain {
+            use softbeam_incremental::strip::element::MAX_ORDER;
             use softbeam_incremental::strip::{MAX_ACROSS, MAX_ALONG, MAX_ELEMENTS as MAX_STRIP};
             let nx = int_in(
                 "resolution.elements",
@@ -1081,7 +1082,14 @@ impl SceneFile {
                 MAX_ACROSS as i64,
             )? as usize;
             let order = r.order.unwrap_or(2);
-            let most = softbeam_incremental::strip::max_elements(order.clamp(2, 4) as usize);
+            if !(2..=MAX_ORDER as i64).contains(&order) {
+                return Err(invalid(
+                    "resolution.order",
+                    order,
+                    "2..=4 for beam.law = \"plane-strain\" (Qk displacement, discontinuous P(k-1) pressure)",
+                ));
+            }
+            let most = softbeam_incremental::strip::max_elements(order as usize);
             if nx.saturating_mul(ny) > most {
                 return Err(invalid(
                     "resolution.thickness_elements",
@@ -1089,13 +1097,6 @@ impl SceneFile {
                     format!(
                         "elements x thickness_elements = {nx} x {ny} exceeds {most} elements of order {order} ({MAX_STRIP} Q2, as many nodes for higher orders)"
                     ),
-                ));
-            }
-            if !(2..=4).contains(&order) {
-                return Err(invalid(
-                    "resolution.order",
-                    order,
-                    "2..=4 for beam.law = \"plane-strain\" (Qk displacement, discontinuous P(k-1) pressure)",
                 ));
             }
             if !(order as usize * ny).is_multiple_of(2) {

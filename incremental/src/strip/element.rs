@@ -192,16 +192,6 @@ fn deformation(r: &Reference, g: usize, geo: &Geometry, ue: &[f64]) -> [f64; 4] 
     f
 }
 
-/// `det F` at every Gauss point (the first [`Reference::points`] entries).
-pub fn determinants(r: &Reference, geo: &Geometry, ue: &[f64]) -> [f64; MAX_GAUSS] {
-    let mut d = [0.0; MAX_GAUSS];
-    for (g, dg) in d.iter_mut().enumerate().take(r.points()) {
-        let f = deformation(r, g, geo, ue);
-        *dg = f[0] * f[3] - f[1] * f[2];
-    }
-    d
-}
-
 /// The smallest principal stretch (smallest singular value of `F`) at the element's Gauss
 /// points: `sqrt` of the smaller eigenvalue of `C = F^T F`.
 pub fn min_principal_stretch(r: &Reference, geo: &Geometry, ue: &[f64]) -> f64 {

@@ -79,9 +79,10 @@ pub const SLENDERNESS_RANGE: (f64, f64) = (1e-2, 1e4);
 /// on the degree and the shape, not monotonically (lowest near aspect 0.5-1). Elements long
 /// along the axis push it back; higher degrees bring it forward. (Very coarse meshes show an
 /// earlier index rise that is the slab's own mode resolved more than 2% off, e.g. Q2 on 3 x 2
-/// elements at `L/H = 5`: not a spurious mode, and not in the table.) Measured by `strip::tests::explore_onset` (ignored; release, 2026-12-17).
-/// E.g. Q2 between platens at `L/H = 5` on 20 x 4 elements (square) finds a critical load
-/// `p = 1.30` for mode 3 (strain 0.22) where the slab has `1.96` (strain 0.28).
+/// elements at `L/H = 5`: not a spurious mode, and not in the table.) Measured by
+/// `strip::tests::explore_onset` (ignored; release, 2026-12-17). E.g. Q2 between platens at
+/// `L/H = 5` on 20 x 4 (square) elements finds a critical load `p = 1.48` for mode 3 (strain
+/// 0.236, the spurious onset) where the slab has `1.96` (strain 0.28).
 pub const SPURIOUS_ONSET: [(f64, [Option<f64>; 3]); 7] = [
     (0.125, [Some(0.3525), Some(0.33), Some(0.2925)]),
     (0.25, [Some(0.30), Some(0.2425), Some(0.235)]),
@@ -98,23 +99,18 @@ pub const SPURIOUS_ONSET: [(f64, [Option<f64>; 3]); 7] = [
 /// largest, its onset (0.45 where none was found).
 pub fn spurious_onset_strain(order: usize, aspect: f64) -> f64 {
     let k = order.clamp(2, element::MAX_ORDER) - 2;
-    // An aspect within round-off of a tabulated one is that one (`hx` comes from a sum).
-    let aspect = aspect * (1.0 + 1e-9);
     let at = |i: usize| SPURIOUS_ONSET[i].1[k].unwrap_or(0.45);
-    let n = SPURIOUS_ONSET.len();
-    if aspect.is_nan() || aspect < SPURIOUS_ONSET[0].0 {
-        return at(0) - 0.05;
+    // An aspect within round-off of a tabulated one is that one (`hx` comes from a sum).
+    let near = |a: f64| (aspect - a).abs() <= 1e-9 * a;
+    if let Some(i) = SPURIOUS_ONSET.iter().position(|&(a, _)| near(a)) {
+        return at(i);
     }
-    for i in 0..n - 1 {
-        if aspect <= SPURIOUS_ONSET[i + 1].0 {
-            return if aspect - SPURIOUS_ONSET[i].0 <= 2e-9 * aspect {
-                at(i)
-            } else {
-                at(i).min(at(i + 1))
-            };
-        }
+    match SPURIOUS_ONSET.iter().position(|&(a, _)| aspect < a) {
+        Some(0) => at(0) - 0.05,
+        Some(i) => at(i - 1).min(at(i)),
+        None if aspect.is_nan() => at(0) - 0.05,
+        None => at(SPURIOUS_ONSET.len() - 1),
     }
-    at(n - 1)
 }
 
 /// The closed Newton-Cotes weights of degree `k` on `[0, 1]` (`int_0^1 N_a`, `N_a` the Lagrange
@@ -982,24 +978,6 @@ impl StripDiscretisation {
                 element::min_principal_stretch(&self.reference, &el.geo, &ue)
             })
             .fold(f64::INFINITY, f64::min)
-    }
-
-    /// Whether `u_new` is inside the discrete problem's domain: `det F > 0` at every Gauss
-    /// point, where the energy is evaluated. The Q2 interpolant's `det F` at the element
-    /// nodes is not checked: at the singular compressed corner of a bonded face it turns
-    /// negative at the corner node while every Gauss point, the energy and Newton's iterates
-    /// are regular (measured on the bonded cantilever L/H = 5, 40 x 8 graded 8:1: nodal
-    /// `det F <= 0` from F L^2/EI = 2.6 on, smallest Gauss-point principal stretch 0.47 there),
-    /// and stopping there stopped paths at a mesh-dependent load that was not a property of
-    /// the strip.
-    pub fn step_is_continuous(&self, _u_old: &[f64], u_new: &[f64]) -> bool {
-        self.elements.iter().all(|el| {
-            let (ue, _) = self.gather(el, u_new);
-            element::determinants(&self.reference, &el.geo, &ue)
-                .iter()
-                .take(self.reference.points())
-                .all(|d| *d > 0.0 && d.is_finite())
-        })
     }
 
     /// Element `e` along the axis and its parent coordinate `xi in [-1, 1]` at `X / L = x`.

@@ -662,9 +662,8 @@ fn an_inverted_element_is_a_law_limit_not_a_nan() {
     let u = d.interpolate(|x, _| [-2.0 * x, 0.0], |_, _| 1.0);
     let e = d.evaluate(&u, 0.0, ALL).unwrap_err();
     assert!(matches!(e.limit, LawLimit::NonPositiveStretch { a } if (a + 1.0).abs() < 1e-12));
-    assert!(!d.step_is_continuous(&vec![0.0; d.ndof()], &u));
     let ok = homogeneous(&d, 0.9);
-    assert!(d.step_is_continuous(&vec![0.0; d.ndof()], &ok));
+    assert!(d.evaluate(&ok, 0.9f64.powi(-3) - 0.9, ALL).is_ok());
 }
 
 /// The bonded cantilever `L/H = 20` under a uniform dead shear traction on the free face,
@@ -781,11 +780,10 @@ fn explore_cantilever_min_stretch() {
                     break;
                 }
             }
-            if j % 5 == 0 || !d.step_is_continuous(&u, &u) {
+            if j % 5 == 0 {
                 println!(
-                    "L/H {s} {nx}x{ny}: F L^2/EI {load_ei:.1}: min stretch {:.4}, continuous {}",
+                    "L/H {s} {nx}x{ny}: F L^2/EI {load_ei:.1}: min stretch {:.4}",
                     d.min_principal_stretch(&u),
-                    d.step_is_continuous(&u, &u)
                 );
             }
         }
