@@ -306,7 +306,8 @@ type LinearResult = Result<Vec<LinearBucklingMode>, LinearBucklingError>;
 /// unloaded state first; when that does not confirm the first critical point, and for more
 /// points, one Newton search per linearised estimate (`linear_buckling_to`, `count` modes to
 /// `1e-4`; for one point it is the scan's estimate, kept in `linear_cache`), each state
-/// predicted from the previous point along its path tangent. The confirmed orders must be
+/// predicted from the previous point along its path tangent ([`chain`]); for more points,
+/// when that chain fails, again with the first point from the unloaded state. The confirmed orders must be
 /// exactly `1..=count` in increasing load. The points and the linearised estimate of the
 /// first, or the reasons why not.
 fn fast_search(
@@ -327,23 +328,9 @@ fn fast_search(
         return Err("no critical point asked for".into());
     }
     let unloaded_failure = if count == 1 {
-        let max_load = opts.max_load.unwrap_or(f64::INFINITY);
-        match fast::newton_point(d, fast::Start::Unloaded, max_load, opts, stats) {
-            Ok((pt, _, linear)) => {
-                // The scan's default bound: 100 x the linearised estimate.
-                let bound = opts
-                    .max_load
-                    .or(linear.map(|l| 100.0 * l))
-                    .unwrap_or(f64::INFINITY);
-                if pt.order == 1 && pt.p <= bound {
-                    return Ok((fast_records(d, &[pt], opts), linear));
-                }
-                format!(
-                    "from the unloaded state: a critical point of order {} at p = {:e}",
-                    pt.order, pt.p
-                )
-            }
-            Err(e) => format!("from the unloaded state: {e}"),
+        match unloaded_first_point(d, opts, stats) {
+            Ok((pt, _, linear)) => return Ok((fast_records(d, &[pt], opts), linear)),
+            Err(e) => e,
         }
     } else {
         String::new()
@@ -373,9 +360,68 @@ fn fast_search(
         ));
     }
     let max_load = opts.max_load.unwrap_or(100.0 * estimates[0].p);
+    let points = match chain(d, estimates, count, None, max_load, opts, stats) {
+        Ok(points) => points,
+        Err(e) if count > 1 => {
+            // The first estimate's search can fail where the unloaded one converges (the
+            // strip at L/H = 20, two points, Q4 16 x 4: no convergence in 12 iterations from
+            // the first estimate): the chain again from that point.
+            let (pt, t, _) =
+                unloaded_first_point(d, opts, stats).map_err(|u| format!("{e}; {u}"))?;
+            chain(d, estimates, count, Some((pt, t)), max_load, opts, stats)
+                .map_err(|e2| format!("{e}; from the unloaded state's first point: {e2}"))?
+        }
+        Err(e) => return Err(format!("{prefix}{e}")),
+    };
+    Ok((fast_records(d, &points, opts), Some(estimates[0].p)))
+}
+
+/// The first critical point by Newton from the unloaded state (`fast::Start::Unloaded`), with
+/// its path tangent and the linearised estimate of its first step; an error unless it
+/// confirms order 1 below the scan's load bound (`max_load`, by default 100 x that estimate).
+fn unloaded_first_point(
+    d: &Discretisation,
+    opts: &CriticalOptions,
+    stats: &mut Stats,
+) -> Result<(fast::FastPoint, Vec<f64>, Option<f64>), String> {
+    let max_load = opts.max_load.unwrap_or(f64::INFINITY);
+    let (pt, t, linear) = fast::newton_point(d, fast::Start::Unloaded, max_load, opts, stats)
+        .map_err(|e| format!("from the unloaded state: {e}"))?;
+    let bound = opts
+        .max_load
+        .or(linear.map(|l| 100.0 * l))
+        .unwrap_or(f64::INFINITY);
+    if pt.order == 1 && pt.p <= bound {
+        Ok((pt, t, linear))
+    } else {
+        Err(format!(
+            "from the unloaded state: a critical point of order {} at p = {:e}",
+            pt.order, pt.p
+        ))
+    }
+}
+
+/// One Newton search per linearised estimate of the first `count`, each start state predicted
+/// from the previous point along its path tangent (the first from the zero state), or after
+/// `first` (a point of order 1 and its path tangent) for the estimates from the second on.
+/// The points sorted by order, which must be exactly `1..=count` in increasing load.
+fn chain(
+    d: &Discretisation,
+    estimates: &[LinearBucklingMode],
+    count: usize,
+    first: Option<(fast::FastPoint, Vec<f64>)>,
+    max_load: f64,
+    opts: &CriticalOptions,
+    stats: &mut Stats,
+) -> Result<Vec<fast::FastPoint>, String> {
     let mut points: Vec<fast::FastPoint> = Vec::with_capacity(count);
     let mut tangent: Option<Vec<f64>> = None;
-    for est in estimates.iter().take(count) {
+    let skip = usize::from(first.is_some());
+    if let Some((pt, t)) = first {
+        tangent = Some(without_mode(t, &pt.mode));
+        points.push(pt);
+    }
+    for est in estimates.iter().take(count).skip(skip) {
         let u = match (points.last(), &tangent) {
             (Some(last), Some(t)) if t.len() == last.u.len() => last
                 .u
@@ -391,38 +437,38 @@ fn fast_search(
             u,
         };
         let (point, t, _) = fast::newton_point(d, start, max_load, opts, stats)
-            .map_err(|e| format!("{prefix}from the linearised estimate p = {:e}: {e}", est.p))?;
-        // The path tangent at a bifurcation is orthogonal to the mode in exact arithmetic (the
-        // fast path requires the mode orthogonal to the load); next to the singular tangent
-        // it carries an amplified round-off component along the mode (on the strip predicted
-        // stretches of -1e6 were measured), so that component is removed before predicting.
-        let along: f64 = t.iter().zip(&point.mode).map(|(a, b)| a * b).sum();
-        let t: Vec<f64> = t
-            .iter()
-            .zip(&point.mode)
-            .map(|(a, b)| a - along * b)
-            .collect();
+            .map_err(|e| format!("from the linearised estimate p = {:e}: {e}", est.p))?;
+        tangent = Some(without_mode(t, &point.mode));
         points.push(point);
-        tangent = Some(t);
     }
     points.sort_by_key(|a| a.order);
     for (i, pt) in points.iter().enumerate() {
         if pt.order != i + 1 {
             return Err(format!(
-                "{prefix}the points' confirmed orders are {:?}, not 1..={count}",
+                "the points' confirmed orders are {:?}, not 1..={count}",
                 points.iter().map(|q| q.order).collect::<Vec<_>>()
             ));
         }
         if i > 0 && pt.p <= points[i - 1].p {
             return Err(format!(
-                "{prefix}critical point {} (p = {:e}) is not above point {i} (p = {:e})",
+                "critical point {} (p = {:e}) is not above point {i} (p = {:e})",
                 i + 1,
                 pt.p,
                 points[i - 1].p
             ));
         }
     }
-    Ok((fast_records(d, &points, opts), Some(estimates[0].p)))
+    Ok(points)
+}
+
+/// The path tangent `t` near a critical point without its component along the point's mode
+/// (the predictor of the next point's start state). At a bifurcation the tangent is orthogonal
+/// to the mode in exact arithmetic (the fast path requires the mode orthogonal to the load);
+/// next to the singular tangent it carries an amplified round-off component along the mode
+/// (on the strip predicted stretches of -1e6 were measured).
+fn without_mode(t: Vec<f64>, mode: &[f64]) -> Vec<f64> {
+    let along: f64 = t.iter().zip(mode).map(|(a, b)| a * b).sum();
+    t.iter().zip(mode).map(|(a, b)| a - along * b).collect()
 }
 
 /// The records of the fast path's points: bracket `p (1 -+ CONFIRM_WIDTH)` (the loads at which

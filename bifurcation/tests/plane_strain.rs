@@ -234,7 +234,24 @@ fn the_fast_path_finds_the_strips_third_mode_from_the_second() {
     // left in, the prediction inverted an element (stretch -2.6e5) and the scan took over
     // (112 factorisations); without it Newton confirms all three (15 factorisations). The
     // loads are the slab's to 1e-7 (docs/slab.md: <= 8.7e-10 here).
-    let mut sc = platen_column(20.0, 16, 4).scene().clone();
+    assert_q4_fast_path_meets_the_slab(20.0, 3);
+}
+
+#[test]
+fn the_fast_path_finds_two_strip_modes_from_the_unloaded_state_when_the_estimate_fails() {
+    // L/H = 20 between platens, Q4 on 16 x 4 elements, two points: Newton from the first
+    // linearised estimate (at the zero state) does not converge in 12 iterations, and the
+    // scan took over (73 factorisations, 2.4 s). The chain is now run again from the unloaded
+    // state's first point: 26 factorisations in all. The loads are the slab's to 1e-7
+    // (docs/slab.md: <= 8.7e-10 here).
+    assert_q4_fast_path_meets_the_slab(20.0, 2);
+}
+
+/// The first `count` critical points of the strip between platens at `L/H = s`, Q4 on
+/// 16 x 4 elements, are found by the fast path (fewer than 40 factorisations; the scan took
+/// 73-112) and meet the slab's closed form to 1e-7 (docs/slab.md: <= 8.7e-10 at L/H = 20).
+fn assert_q4_fast_path_meets_the_slab(s: f64, count: usize) {
+    let mut sc = platen_column(s, 16, 4).scene().clone();
     sc.resolution.order = 4;
     let d = Discretisation::plane_strain(
         &sc,
@@ -244,7 +261,7 @@ fn the_fast_path_finds_the_strips_third_mode_from_the_second() {
         },
     )
     .unwrap();
-    let r = critical_points(&d, 3, &CriticalOptions::default()).unwrap();
+    let r = critical_points(&d, count, &CriticalOptions::default()).unwrap();
     assert_eq!(
         r.method,
         softbeam_bifurcation::critical::SearchMethod::Newton,
@@ -252,8 +269,9 @@ fn the_fast_path_finds_the_strips_third_mode_from_the_second() {
         r.method
     );
     assert!(r.stats.factorisations < 40, "{}", r.stats.factorisations);
+    assert_eq!(r.points.len(), count);
     for (i, c) in r.points.iter().enumerate() {
-        let slab = slab_critical(ColumnSupports::Pinned, 20.0, i as u32 + 1).unwrap();
+        let slab = slab_critical(ColumnSupports::Pinned, s, i as u32 + 1).unwrap();
         assert!(
             (c.p / slab.load - 1.0).abs() < 1e-7,
             "mode {}: {}",

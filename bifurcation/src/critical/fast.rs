@@ -283,7 +283,20 @@ pub(super) fn newton_point(
         p += dp;
         dp_prev = dp.abs();
         slope_prev = Some(slope);
-        t_prev = t;
+        // From the unloaded state, the predictor tangent for a following point is kept without
+        // its component along this iteration's inverse-iteration image `phi ~ K^-1 phi_old`:
+        // near the critical load `t` is amplified along the direction `K^-1` amplifies, which
+        // is `phi`'s, not that of the refined mode (the search from the unloaded state ends
+        // closer to the singular tangent; a projection against the refined mode left
+        // `max |t|` = 15 instead of 0.5, L/H 5 strip, Q4 8 x 8, and the next start crushed).
+        // (From an estimate the caller's projection suffices, and keeps those searches as
+        // they were.)
+        t_prev = if unloaded && steps > 0 {
+            let c = dot(&t, &phi);
+            t.iter().zip(&phi).map(|(a, m)| a - c * m).collect()
+        } else {
+            t
+        };
     }
     Err(format!(
         "Newton did not converge in {max_iterations} iterations"
