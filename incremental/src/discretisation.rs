@@ -602,6 +602,23 @@ impl BeamDiscretisation {
 
     /// `q = B d` at Gauss point `g`.
     fn q_gauss(&self, h: f64, g: usize, d: &[f64]) -> Vector4<f64> {
+        if let Family::Timoshenko { order } = self.family {
+            // `B`'s non-zero entries only, summed in the same order as the dense rows below
+            // (whose other terms add exact zeros): the same `q` bit for bit, without
+            // building `B` (the dense version was 420 instructions per point, most of the
+            // continuation's convexity check).
+            let rf = &self.reference;
+            let ih = 1.0 / h;
+            let mut q = [0.0f64; 4];
+            for i in 0..=order {
+                let di = rf.d1[g][i] * ih;
+                q[0] += di * d[3 * i];
+                q[1] += di * d[3 * i + 1];
+                q[2] += rf.n[g][i] * d[3 * i + 2];
+                q[3] += di * d[3 * i + 2];
+            }
+            return Vector4::new(q[0], q[1], q[2], q[3]);
+        }
         let b = self.b_gauss(h, g);
         let n = self.nloc();
         let row = |r: usize| b[r][..n].iter().zip(d).map(|(a, b)| a * b).sum::<f64>();

@@ -1,5 +1,6 @@
 //! Factorisation of the global tangent: banded `LDL^T` (inertia) with a pivoted sparse-LU
-//! fallback (faer) for solves when `LDL^T` without pivoting is unreliable.
+//! fallback (faer) for solves when `LDL^T` without pivoting is unreliable: at a zero pivot, or
+//! when its pivot growth is large and a solve's backward error shows it.
 //!
 //! Cost per factorisation: `O(n kd^2)` for the band (`kd` = half-bandwidth, 8 for quadratic
 //! Timoshenko elements, 7 for Hermite), plus, only when needed, faer's sparse LU.
@@ -9,6 +10,7 @@ use faer::prelude::*;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::SparseColMat;
 use std::cell::RefCell;
+use std::sync::OnceLock;
 use thiserror::Error;
 
 /// Pivot growth above which `LDL^T` solves are replaced by a pivoted LU.
@@ -69,10 +71,73 @@ pub struct SingularTangent {
     pub reason: String,
 }
 
+/// Largest componentwise backward error `max_i |b - K x|_i / (|K| |x| + |b|)_i` (Oettli-Prager)
+/// accepted from a solve with an `LDL^T` whose pivot growth exceeds [`PIVOT_GROWTH_LIMIT`]:
+/// `64 eps` times the bandwidth (a backward-stable banded solve gives a few `eps` per term of
+/// a row; faer's pivoted LU, the alternative, reaches about `eps`).
+fn accepted_backward_error(kd: usize) -> f64 {
+    64.0 * f64::EPSILON * (2 * kd + 1) as f64
+}
+
+/// The matrix of an `LDL^T` whose pivot growth exceeds [`PIVOT_GROWTH_LIMIT`] (or that broke
+/// down), kept to check each solve's backward error, and the pivoted LU, built on the first
+/// solve that needs it.
+struct Checked {
+    k: BandMatrix,
+    lu: OnceLock<Result<Lu<usize, f64>, String>>,
+}
+
+impl Checked {
+    fn lu(&self) -> Result<&Lu<usize, f64>, SingularTangent> {
+        let n = self.k.n();
+        self.lu
+            .get_or_init(|| {
+                let sp =
+                    SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &self.k.triplets())
+                        .map_err(|e| format!("sparse assembly: {e:?}"))?;
+                sparse_lu(&sp)
+            })
+            .as_ref()
+            .map_err(|reason| SingularTangent {
+                n,
+                reason: reason.clone(),
+            })
+    }
+
+    /// `max_i |b - K x|_i / (|K| |x| + |b|)_i` and the residual `b - K x`.
+    fn backward_error(&self, x: &[f64], b: &[f64]) -> (f64, Vec<f64>) {
+        let kx = self.k.mul_vec(x);
+        let scale = self.k.abs_mul_vec(x);
+        let mut worst = 0.0f64;
+        let r: Vec<f64> = kx
+            .iter()
+            .zip(b)
+            .zip(&scale)
+            .map(|((kxi, bi), si)| {
+                let ri = bi - kxi;
+                let d = si + bi.abs();
+                let w = if d > 0.0 {
+                    ri.abs() / d
+                } else if ri == 0.0 {
+                    0.0
+                } else {
+                    f64::INFINITY
+                };
+                // (NaN compares false: a non-finite solution is caught by the caller.)
+                if w > worst {
+                    worst = w;
+                }
+                ri
+            })
+            .collect();
+        (worst, r)
+    }
+}
+
 /// A factored tangent.
 pub struct Factor {
     ldlt: Option<BandLdlt>,
-    lu: Option<Lu<usize, f64>>,
+    checked: Option<Checked>,
     n: usize,
 }
 
@@ -81,38 +146,36 @@ impl std::fmt::Debug for Factor {
         f.debug_struct("Factor")
             .field("n", &self.n)
             .field("ldlt", &self.ldlt.is_some())
-            .field("lu_fallback", &self.lu.is_some())
+            .field("checked", &self.checked.is_some())
+            .field(
+                "lu_built",
+                &self.checked.as_ref().is_some_and(|c| c.lu.get().is_some()),
+            )
             .finish()
     }
 }
 
 impl Factor {
-    /// Factors `k`: `LDL^T` first; a sparse LU too when a pivot is zero or its growth exceeds
-    /// [`PIVOT_GROWTH_LIMIT`].
+    /// Factors `k` by banded `LDL^T`. When a pivot is zero the pivoted sparse LU (faer) is
+    /// factored at once; when the `LDL^T`'s pivot growth exceeds [`PIVOT_GROWTH_LIMIT`], `k` is
+    /// kept and every solve is checked (see [`Self::solve`]), the LU built only if a check
+    /// fails. Cost: `O(n kd^2)`; the kept copy `O(n kd)`.
     pub fn new(k: &BandMatrix) -> Result<Self, SingularTangent> {
         let n = k.n();
         let ldlt = k.ldlt().ok();
-        let need_lu = match &ldlt {
+        let need_check = match &ldlt {
             None => true,
             Some(f) => f.pivot_growth().is_nan() || f.pivot_growth() >= PIVOT_GROWTH_LIMIT,
         };
-        let lu = if need_lu {
-            let sp = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &k.triplets())
-                .map_err(|e| SingularTangent {
-                    n,
-                    reason: format!("sparse assembly: {e:?}"),
-                })?;
-            Some(sparse_lu(&sp).map_err(|reason| SingularTangent { n, reason })?)
-        } else {
-            None
-        };
-        if ldlt.is_none() && lu.is_none() {
-            return Err(SingularTangent {
-                n,
-                reason: "no factorisation".into(),
-            });
+        let checked = need_check.then(|| Checked {
+            k: k.clone(),
+            lu: OnceLock::new(),
+        });
+        if let (None, Some(c)) = (&ldlt, &checked) {
+            // No LDL^T: the LU is the factorisation (its failure is this one's).
+            c.lu()?;
         }
-        Ok(Self { ldlt, lu, n })
+        Ok(Self { ldlt, checked, n })
     }
 
     /// Number of negative eigenvalues of the tangent (its stability index), when the `LDL^T`
@@ -121,21 +184,50 @@ impl Factor {
         self.ldlt.as_ref().map(|f| f.inertia().0)
     }
 
-    /// True when solves go through the pivoted LU fallback.
+    /// True when the `LDL^T` alone is not trusted: it broke down, or its pivot growth exceeds
+    /// [`PIVOT_GROWTH_LIMIT`] (solves are checked and may go through the pivoted LU).
     pub fn uses_lu(&self) -> bool {
-        self.lu.is_some()
+        self.checked.is_some()
+    }
+
+    /// True when the pivoted LU has been built (a zero pivot, or a solve whose check failed).
+    pub fn lu_built(&self) -> bool {
+        self.checked.as_ref().is_some_and(|c| c.lu.get().is_some())
     }
 
     /// Solves `K x = b`; fails when the result is not finite (singular matrix).
+    ///
+    /// With a trusted `LDL^T`: its two triangular solves, `O(n kd)`. Otherwise the `LDL^T`
+    /// solution is accepted when its componentwise backward error is at most
+    /// [`accepted_backward_error`] (one product with `K` and one with `|K|`), else after one
+    /// step of iterative refinement that meets it; else the pivoted LU's solution is returned.
+    /// (A large pivot growth flags ill-conditioning as well as instability; the check tells
+    /// them apart: an ill-conditioned but stable factorisation passes.)
     pub fn solve(&self, b: &[f64]) -> Result<Vec<f64>, SingularTangent> {
-        let x = if let Some(lu) = &self.lu {
-            let mut rhs = Mat::<f64>::from_fn(self.n, 1, |i, _| b[i]);
-            lu.solve_in_place(rhs.as_mut());
-            (0..self.n).map(|i| rhs[(i, 0)]).collect::<Vec<_>>()
-        } else if let Some(f) = &self.ldlt {
-            f.solve(b)
-        } else {
-            unreachable!("Factor::new guarantees one factorisation")
+        let x = match (&self.ldlt, &self.checked) {
+            (Some(f), None) => f.solve(b),
+            (Some(f), Some(c)) => {
+                let tol = accepted_backward_error(c.k.kd());
+                let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
+                let mut x = f.solve(b);
+                let mut passed = false;
+                if finite(&x) {
+                    let (w, r) = c.backward_error(&x, b);
+                    passed = w <= tol;
+                    if !passed {
+                        let dx = f.solve(&r);
+                        x.iter_mut().zip(&dx).for_each(|(xi, di)| *xi += di);
+                        passed = finite(&x) && c.backward_error(&x, b).0 <= tol;
+                    }
+                }
+                if passed {
+                    x
+                } else {
+                    lu_solve(c.lu()?, b, self.n)
+                }
+            }
+            (None, Some(c)) => lu_solve(c.lu()?, b, self.n),
+            (None, None) => unreachable!("Factor::new keeps the matrix when LDL^T fails"),
         };
         if x.iter().all(|v| v.is_finite()) {
             Ok(x)
@@ -146,6 +238,13 @@ impl Factor {
             })
         }
     }
+}
+
+/// `x = K^-1 b` by the pivoted LU.
+fn lu_solve(lu: &Lu<usize, f64>, b: &[f64], n: usize) -> Vec<f64> {
+    let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
+    lu.solve_in_place(rhs.as_mut());
+    (0..n).map(|i| rhs[(i, 0)]).collect()
 }
 
 #[cfg(test)]
@@ -200,5 +299,86 @@ mod tests {
                 .fold(0.0f64, |m, (a, bi)| m.max((a - bi).abs()));
             assert!(res <= 1e-13 * scale, "residual {res:e}");
         }
+    }
+
+    /// Componentwise backward error of `x` for `K x = b`.
+    fn omega(k: &BandMatrix, x: &[f64], b: &[f64]) -> f64 {
+        let kx = k.mul_vec(x);
+        let s = k.abs_mul_vec(x);
+        kx.iter()
+            .zip(b)
+            .zip(&s)
+            .map(|((a, bi), si)| (bi - a).abs() / (si + bi.abs()))
+            .fold(0.0, f64::max)
+    }
+
+    /// An ill-conditioned positive definite band (`[[1, 1], [1, 1 + eps_j]]` blocks,
+    /// `eps_j` down to 1e-13, weakly coupled): the pivots `~eps_j` under entries `~1` make
+    /// the pivot growth exceed the limit, so solves are checked, but `LDL^T` of a positive
+    /// definite matrix is backward stable and passes the check: no LU is built.
+    #[test]
+    fn an_ill_conditioned_stable_factor_is_checked_but_needs_no_lu() {
+        let (n, kd) = (40usize, 2usize);
+        let mut k = BandMatrix::zeros(n, kd);
+        for j in 0..n {
+            let eps = 10f64.powf(-13.0 * (j / 2) as f64 / (n / 2 - 1) as f64);
+            k.add(j, j, if j % 2 == 0 { 1.0 } else { 1.0 + eps });
+            if j % 2 == 0 {
+                k.add(j + 1, j, 1.0);
+            }
+            if j + 2 < n {
+                k.add(j + 2, j, 1e-3 * eps);
+            }
+        }
+        let f = Factor::new(&k).unwrap();
+        assert!(
+            f.uses_lu(),
+            "pivot growth below the limit: the test does not test the check"
+        );
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).cos()).collect();
+        let x = f.solve(&b).unwrap();
+        assert!(!f.lu_built(), "the stable LDL^T was replaced by the LU");
+        let w = omega(&k, &x, &b);
+        assert!(w <= accepted_backward_error(kd), "backward error {w:e}");
+    }
+
+    /// An indefinite band with a tiny leading pivot `delta` (`[[delta, 1], [1, 1]]` blocks
+    /// along the diagonal, coupled): `LDL^T` without pivoting is unstable (multipliers
+    /// `1 / delta`). Every solve meets the accepted backward error, by refinement or by the LU,
+    /// and the smallest `delta` needs the LU.
+    #[test]
+    fn an_unstable_factor_is_caught_by_its_backward_error() {
+        let (n, kd) = (30usize, 2usize);
+        let mut built = Vec::new();
+        for delta in [1e-11, 1e-13, 1e-15] {
+            let mut k = BandMatrix::zeros(n, kd);
+            for j in 0..n {
+                k.add(j, j, if j % 2 == 0 { delta } else { 1.0 });
+                if j + 1 < n {
+                    k.add(j + 1, j, if j % 2 == 0 { 1.0 } else { 0.3 });
+                }
+                if j + 2 < n {
+                    k.add(j + 2, j, 0.01);
+                }
+            }
+            let f = Factor::new(&k).unwrap();
+            assert!(f.uses_lu(), "delta {delta:e}: growth below the limit");
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).sin() + 0.2).collect();
+            let x = f.solve(&b).unwrap();
+            let w = omega(&k, &x, &b);
+            assert!(
+                w <= accepted_backward_error(kd),
+                "delta {delta:e}: backward error {w:e}"
+            );
+            // The unchecked LDL^T solution is worse than accepted at the smallest delta,
+            // so the check matters there.
+            if delta == 1e-15 {
+                let plain = k.ldlt().unwrap().solve(&b);
+                let wp = omega(&k, &plain, &b);
+                assert!(wp > accepted_backward_error(kd), "plain LDL^T {wp:e}");
+            }
+            built.push(f.lu_built());
+        }
+        assert_eq!(built.last(), Some(&true), "{built:?}");
     }
 }
