@@ -104,7 +104,16 @@ fn short_timoshenko_cantilever_reaches_its_moment_capacity_at_a_fold() {
                 // Moment maximum of the law at this a: 5 kappa^2 = a^8 + 3 a^4.
                 let a = strain.a();
                 let kc = ((a.powi(8) + 3.0 * a.powi(4)) / 5.0).sqrt();
-                assert!((strain.kappa.abs() - kc).abs() < 1e-3 * kc, "{strain:?}");
+                // Localised to 1e-9 of the step: the located curvature is the law's maximum to
+                // 1e-9 (measured 1.3e-14 and 1.1e-15 by regula falsi on the convexity margin,
+                // 7-8 corrections; 1e-11 by the bisection before, 30 corrections).
+                assert!(sp.localised);
+                assert!((strain.kappa.abs() - kc).abs() < 1e-9 * kc, "{strain:?}");
+                assert!(
+                    sp.iterations <= 15,
+                    "{} localisation iterations",
+                    sp.iterations
+                );
             }
             k => panic!("{k:?}"),
         }

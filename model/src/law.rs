@@ -59,6 +59,27 @@ pub trait SectionLaw: std::fmt::Debug + Send + Sync {
         }
         cholesky_succeeds(m, n)
     }
+
+    /// The smallest eigenvalue of the tangent restricted to the free components (units of the
+    /// tangent's entries): positive where the law is convex ([`Self::is_convex`], up to
+    /// round-off at zero), continuous in the strain, so a root of it locates a convexity loss
+    /// by regula falsi rather than by bisection on the boolean.
+    fn convexity_margin(&self, e: &Strain) -> f64 {
+        let t = self.tangent(e);
+        let (idx, n) = free_index(self.shear(), self.extension());
+        let at = |i: usize, j: usize| t[(idx[i], idx[j])];
+        match n {
+            1 => at(0, 0),
+            2 => {
+                let (a, b, c) = (at(0, 0), at(0, 1), at(1, 1));
+                0.5 * (a + c) - (0.25 * (a - c) * (a - c) + b * b).sqrt()
+            }
+            _ => {
+                let m = Matrix3::from_fn(at);
+                m.symmetric_eigenvalues().min()
+            }
+        }
+    }
 }
 
 /// The free components of [`free_components`] without allocating: indices and count.
@@ -169,5 +190,40 @@ mod convexity_tests {
         }
         // Both outcomes occur often, so the comparison is not one-sided.
         assert!(yes > 1000 && no > 1000, "{yes} positive definite, {no} not");
+    }
+}
+
+#[cfg(test)]
+mod margin_tests {
+    use crate::{LawKind, Strain};
+
+    /// The margin's sign is the convexity test's (away from its zero), for every law, along
+    /// pure bending and bending with extension and shear: both signs occur for the laws that
+    /// lose convexity.
+    #[test]
+    fn convexity_margin_has_the_sign_of_is_convex() {
+        let mut negative = 0;
+        for kind in LawKind::ALL {
+            let law = kind.law();
+            for i in 0..200 {
+                let kappa = -3.0 + 6.0 * i as f64 / 199.0;
+                for (ext, gamma) in [(0.0, 0.0), (-0.2, 0.1), (0.3, -0.2)] {
+                    let e = Strain::new(ext, gamma, kappa);
+                    if law.check(&e).is_err() {
+                        continue;
+                    }
+                    let m = law.convexity_margin(&e);
+                    if m.abs() < 1e-9 {
+                        continue;
+                    }
+                    assert_eq!(m > 0.0, law.is_convex(&e), "{kind:?} {e:?}: margin {m:e}");
+                    negative += usize::from(m < 0.0);
+                }
+            }
+        }
+        assert!(
+            negative > 0,
+            "no non-convex state sampled: the test cannot fail"
+        );
     }
 }

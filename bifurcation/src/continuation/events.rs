@@ -8,7 +8,7 @@
 //! |---|---|---|
 //! | fold | `dp/ds` changes sign | `t_p(sigma)` (the bordered tangent's load component) |
 //! | branch point | stability index changes, no fold | `+-|lambda_0|`: the eigenvalue of `K` nearest zero, signed `+` while the index equals `A`'s |
-//! | convexity loss | first Gauss point with `is_convex` false | `+1` convex, `-1` not (bisection) |
+//! | convexity loss | first Gauss point with `is_convex` false | the smallest convexity margin over the Gauss points (`SectionLaw::convexity_margin`); `+1` convex, `-1` not (bisection) where its signs at the ends disagree with `is_convex` |
 //! | load bound | `p` passes `p_min` / `p_max` | `p - bound` |
 //! | monitor bound | `|q|` reaches the bound | `|q| - bound` |
 //!
@@ -20,7 +20,7 @@
 
 use super::options::ContinuationOptions;
 use super::palc::{Continuation, Solved, State};
-use super::{first_non_convex, SpecialKind, SpecialPoint, StopReason};
+use super::{convexity_margin, first_non_convex, SpecialKind, SpecialPoint, StopReason};
 use softbeam_incremental::Linearisation;
 
 /// One event found inside a step, ready to deliver.
@@ -344,17 +344,28 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
     }
     if opts.detect_convexity_loss && base.convex {
         if let Some((x, strain)) = first_non_convex(disc, &b_state.u) {
-            let pa = plain(a_state(), 1.0);
-            let pb = plain(b_state.clone(), -1.0);
+            // Regula falsi on the smallest convexity margin where its signs at A and B agree
+            // with the convexity test (30 bisection steps to 1e-9 before, about 8 now);
+            // otherwise bisection on the test itself.
+            let margins = (
+                convexity_margin(disc, &base.u).unwrap_or(f64::NAN),
+                convexity_margin(disc, &b_state.u).unwrap_or(f64::NAN),
+            );
+            let continuous = margins.0 > 0.0 && margins.1 < 0.0;
+            let (fa, fb) = if continuous { margins } else { (1.0, -1.0) };
+            let pa = plain(a_state(), fa);
+            let pb = plain(b_state.clone(), fb);
             let mut test = |c: &mut Continuation<'_>, s: Solved| {
-                let v = if first_non_convex(c.disc, &s.st.u).is_none() {
+                let v = if continuous {
+                    convexity_margin(c.disc, &s.st.u).unwrap_or(f64::NAN)
+                } else if first_non_convex(c.disc, &s.st.u).is_none() {
                     1.0
                 } else {
                     -1.0
                 };
                 plain(s.st, v)
             };
-            let loc = localise(c, ds, pa, pb, true, true, 0.0, &mut test);
+            let loc = localise(c, ds, pa, pb, !continuous, true, 0.0, &mut test);
             let (x, strain) = first_non_convex(disc, &loc.probe.state.u).unwrap_or((x, strain));
             let sp = special(
                 c,

@@ -256,3 +256,16 @@ pub fn first_non_convex(disc: &Discretisation, u: &[f64]) -> Option<(f64, Strain
     let law = disc.law()?;
     disc.strains(u).into_iter().find(|(_, e)| !law.is_convex(e))
 }
+
+/// The smallest [`SectionLaw::convexity_margin`](softbeam_model::SectionLaw::convexity_margin)
+/// over the Gauss points of state `u` (none without a section law): a continuous test function
+/// whose sign change locates the first convexity loss.
+pub(crate) fn convexity_margin(disc: &Discretisation, u: &[f64]) -> Option<f64> {
+    let law = disc.law()?;
+    Some(
+        disc.strains(u)
+            .iter()
+            .map(|(_, e)| law.convexity_margin(e))
+            .fold(f64::INFINITY, f64::min),
+    )
+}
