@@ -34,8 +34,8 @@
 //! (or reverses an unshearable element's tangent) is halved, up to 10 times. Converged when
 //! `||R||_inf <= tol = rtol * force_scale(p)`; or, from the third iterate on, stagnated at the
 //! attainable accuracy (`||R||_inf <= 1e-14 ||K||_max ||u||_inf` with less than a factor 4
-//! gained in the last iteration); or, after a full correction of round-off size
-//! (`||du||_inf <= 1e-13 ||u||_inf`), where every entry meets Newton's criterion
+//! gained in the last iteration); or, after a full correction of at most
+//! `1e-9 ||u||_inf` and `1e-9 |p|` (`CONVERGED_STEP`), where every entry meets Newton's criterion
 //! `|R_i| <= tol + 64 eps (|K| |u|)_i` (`softbeam_incremental::newton`). Nothing else is
 //! called converged; each point records its `||R||_inf` ([`BranchPoint::residual`]).
 //! `N = 0` holds after every full step because `N` is linear.
@@ -755,6 +755,18 @@ fn evaluate(
     Ok((ev.residual, k))
 }
 
+/// Relative size of a full Newton step (displacements against `||u||_inf`, the load against
+/// `|p|`) after which a residual that meets Newton's criterion (its own round-off,
+/// `64 eps (|K| |u|)_i`, above `tol`) is accepted. Quadratic convergence leaves an error of
+/// about `C (1e-9)^2` of the state after such a step; the step that used to be required, one
+/// of round-off size (`1e-13`), only confirmed it. `C` grows with the membrane-to-bending
+/// stiffness ratio: for the pinned elastica at L/H = 1e4 (256 elements) a bound of `1e-8` put
+/// P/P_E 2.7e-6 off the elliptic-integral solution (8.9e-7, the discretisation's, with `1e-9`
+/// to `1e-13`), so `1e-9` keeps a factor of 100 in that error. At 5000 elements (L/H = 10,
+/// post-buckling), where the residual's floor lies 6-7 times above `tol`: 2.21 -> 2.12
+/// iterations per point (`1e-8`: 1.84); at 200 elements the same 1442 factorisations.
+const CONVERGED_STEP: f64 = 1e-9;
+
 /// The corrector from `base` with step `sigma` (see the module documentation).
 pub(crate) fn correct(
     disc: &Discretisation,
@@ -813,11 +825,11 @@ pub(crate) fn correct(
         let n_h = history.len();
         let stagnated =
             n_h >= 3 && rn <= 1e-14 * k.max_abs() * norm_inf(&u) && rn > 0.25 * history[n_h - 2];
-        // After a full step of round-off size: converged only where Newton's criterion
-        // (`|R_i| <= tol + 64 eps (|K||u|)_i` for every entry) holds; it was `rn <= 1e3 tol`.
+        // After a full step of at most `CONVERGED_STEP` of the state: converged only where
+        // Newton's criterion (`|R_i| <= tol + 64 eps (|K||u|)_i` for every entry) holds; it was
+        // `rn <= 1e3 tol`.
         let floor = stagnated
-            || (last_step <= 1e-13 * norm_inf(&u).max(1e-300)
-                && criterion(&r, Some(&k), &u, tol, true).holds());
+            || (last_step <= CONVERGED_STEP && criterion(&r, Some(&k), &u, tol, true).holds());
         let factor = Factor::new(&k).map_err(StepFailure::Singular)?;
         stats.factorisations += 1;
         if rn <= tol || floor {
@@ -892,8 +904,10 @@ pub(crate) fn correct(
         }
         match accepted {
             Some((tu, tp, rr, kk)) => {
+                // Relative to the state: the displacements' step against `||u||_inf`, the
+                // load's against `|p|` (a slender column's load is ~1e-8 of `||u||`).
                 last_step = if alpha == 1.0 {
-                    norm_inf(&du)
+                    (norm_inf(&du) / norm_inf(&tu).max(1e-300)).max(dp.abs() / tp.abs().max(1e-300))
                 } else {
                     f64::INFINITY
                 };
