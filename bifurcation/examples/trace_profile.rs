@@ -3,13 +3,22 @@
 //! options with `max_points = 501`. Prints the wall time of the trace (without the critical-load
 //! search), points per second, Newton iterations per point and the work counters.
 //!
-//! `cargo run --release -p softbeam-bifurcation --example trace_profile [-- ELEMENTS]`
+//! With `strip NY` after the element count: the plane-strain strip between two frictionless
+//! platens instead (the slab's supports, L/H = 10, `ELEMENTS x NY` Q2 elements, uniform), the
+//! same default options with `POINTS` points (default 100): the strip's points per second
+//! (issue 13). The first 20 points stay below the elements' spurious onset (strain 0.19 of
+//! 0.1975-0.2275); further on, the spurious branch points' localisation and the rejected steps
+//! near the 40 x 4 mesh's fold (`p = 0.0485`) dominate the run.
+//!
+//! `cargo run --release -p softbeam-bifurcation --example trace_profile [-- ELEMENTS [strip NY [POINTS]]]`
 //! Profile: `valgrind --tool=callgrind target/release/examples/trace_profile`.
 
 use softbeam_bifurcation::continuation::{
     fundamental_critical_state, switch_from_critical, ContinuationOptions,
 };
-use softbeam_incremental::{ColumnSupports, Discretisation, Resolution, Scene};
+use softbeam_incremental::{
+    ColumnSupports, Discretisation, Resolution, Scene, StripResolution, Support,
+};
 use softbeam_model::LawKind;
 use std::time::Instant;
 
@@ -18,7 +27,12 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(200);
-    let scene = Scene::column(
+    let args: Vec<String> = std::env::args().collect();
+    let strip_ny: Option<usize> = match args.get(2).map(String::as_str) {
+        Some("strip") => Some(args.get(3).and_then(|a| a.parse().ok()).unwrap_or(4)),
+        _ => None,
+    };
+    let mut scene = Scene::column(
         LawKind::Timoshenko,
         10.0,
         ColumnSupports::Pinned,
@@ -27,10 +41,23 @@ fn main() {
             order: 2,
         },
     );
-    let disc = Discretisation::new(&scene).expect("valid scene");
+    let disc = match strip_ny {
+        Some(ny) => {
+            (scene.left, scene.right) = (Support::Platen, Support::Platen);
+            let res = StripResolution {
+                thickness_elements: ny,
+                grading: 1.0,
+            };
+            Discretisation::plane_strain(&scene, res).expect("valid strip")
+        }
+        None => Discretisation::new(&scene).expect("valid scene"),
+    };
     let crit = fundamental_critical_state(&disc, 1).expect("critical state");
     let opts = ContinuationOptions {
-        max_points: 501,
+        max_points: match strip_ny {
+            Some(_) => args.get(4).and_then(|a| a.parse().ok()).unwrap_or(100) + 1,
+            None => 501,
+        },
         ..Default::default()
     };
     let t0 = Instant::now();
@@ -42,7 +69,8 @@ fn main() {
     let its: usize = br.points.iter().skip(1).map(|p| p.newton_iterations).sum();
     let last = br.points.last().expect("points");
     println!(
-        "N = {n}: {pts} points in {dt:.3} s = {:.0} points/s, {:.2} Newton iterations per point, {:?}, {} rejected, s = {:.3}, p = {:.6e}, stop: {}",
+        "N = {n}{}: {pts} points in {dt:.3} s = {:.0} points/s, {:.2} Newton iterations per point, {:?}, {} rejected, s = {:.3}, p = {:.6e}, stop: {}",
+        strip_ny.map_or(String::new(), |ny| format!(" x {ny} (strip)")),
         pts as f64 / dt,
         its as f64 / pts.max(1) as f64,
         br.stats,

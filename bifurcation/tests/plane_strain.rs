@@ -280,3 +280,39 @@ fn assert_q4_fast_path_meets_the_slab(s: f64, count: usize) {
         );
     }
 }
+
+#[test]
+fn past_the_spurious_onset_only_the_strips_index_rises_on_the_post_buckled_platen_column() {
+    // The platen column (L/H 10, 80 x 4 Q2, aspect hx/hy = 0.5: onset 0.1975 from the
+    // homogeneous-compression table) post-buckled well past 90 degrees of sway. Measured
+    // (2026-12-22): the index stays 0 to strain 0.2125 on the concave face, then jumps by 4 and
+    // by 2 at a time (element-scale modes, not a continuum bifurcation). What the scene layer
+    // relies on (`PathResult::note`): every point whose index rises lies past the onset, and
+    // the branch does reach such points (so the check is exercised).
+    use softbeam_bifurcation::continuation::{
+        fundamental_critical_state, switch_from_critical, ContinuationOptions,
+    };
+    let d = platen_column(10.0, 80, 4);
+    let onset = d.spurious_onset_strain().unwrap();
+    assert!((onset - 0.1975).abs() < 1e-12, "{onset}");
+    let crit = fundamental_critical_state(&d, 1).unwrap();
+    let opts = ContinuationOptions {
+        max_points: 31,
+        ..Default::default()
+    };
+    let br = switch_from_critical(&d, &crit, 1.0, opts).unwrap().run();
+    let mut risen = 0;
+    for pt in br.points.iter().skip(1) {
+        let strain = d.max_compressive_strain(&pt.u).unwrap();
+        if pt.stability_index != Some(0) {
+            risen += 1;
+            assert!(
+                strain > onset,
+                "index {:?} at strain {strain} (p = {})",
+                pt.stability_index,
+                pt.p
+            );
+        }
+    }
+    assert!(risen >= 3, "{risen} points with a risen index");
+}

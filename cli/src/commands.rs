@@ -197,6 +197,9 @@ fn path_table(p: &PathResult) -> String {
         );
     }
     s + &format!("stop: {}\n", p.stop)
+        + &p.note
+            .as_ref()
+            .map_or_else(String::new, |n| format!("note: {n}\n"))
 }
 
 fn write_records<W: Write>(w: W, format: RowFormat, recs: &[TraceRecord]) -> Result<(), String> {

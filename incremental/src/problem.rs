@@ -160,6 +160,14 @@ pub trait DiscreteProblem: Send + Sync + Debug {
         None
     }
 
+    /// The largest compressive principal strain `1 - lambda_min` of the state `u` over the
+    /// discretisation's quadrature points (`lambda_min` the smallest principal stretch of the
+    /// in-plane `F`), to compare with [`DiscreteProblem::spurious_onset_strain`]; `None` where
+    /// that onset is `None` (the beam elements).
+    fn max_compressive_strain(&self, _u: &[f64]) -> Option<f64> {
+        None
+    }
+
     /// The model's name as the command line spells it (the law's name for a beam).
     fn model_name(&self) -> &'static str;
 }

@@ -331,6 +331,9 @@ impl DiscreteProblem for StripProblem {
     fn spurious_onset_strain(&self) -> Option<f64> {
         Some(self.strip.spurious_onset_strain())
     }
+    fn max_compressive_strain(&self, u: &[f64]) -> Option<f64> {
+        Some(1.0 - self.strip.min_principal_stretch(u))
+    }
 }
 
 impl Discretisation {

@@ -5,7 +5,7 @@ use crate::scene_file::{AnalysisPlan, Method, Model, Plan, SceneFile, SceneFileE
 use serde::Serialize;
 use softbeam_bifurcation::continuation::{
     fundamental_critical_state, measures, switch_from_critical, Branch, BranchPoint, Continuation,
-    ContinuationOptions, MonitorBound, Quantity, SwitchError,
+    ContinuationOptions, MonitorBound, Quantity, SpecialKind, SwitchError,
 };
 use softbeam_bifurcation::critical::{
     critical_points, CriticalError, CriticalKind, CriticalOptions,
@@ -161,6 +161,14 @@ pub struct PathResult {
     pub records: Vec<TraceRecord>,
     /// Why the path stopped.
     pub stop: String,
+    /// What the labels of the records do not claim, if anything: on the plane-strain strip,
+    /// from the first point whose largest compressive principal strain passes the onset of its
+    /// elements' spurious compressed-element modes
+    /// ([`softbeam_incremental::DiscreteProblem::spurious_onset_strain`]), `stable` is `None`
+    /// and no branch point is labelled (the ones the discretisation found are listed here):
+    /// there the stability index counts the elements' own modes, not the continuum's. Folds
+    /// (a turn of the load along the computed path, not read from the index) stay labelled.
+    pub note: Option<String>,
     /// Deformed shapes at up to 7 points along the path.
     pub shapes: Vec<Shape>,
 }
@@ -690,6 +698,7 @@ impl Plan {
         };
         let records: Vec<TraceRecord> =
             branch.points.iter().map(|bp| self.record(&d, bp)).collect();
+        let note = unverified_note(&d, &branch);
         let n = branch.points.len();
         let picks: Vec<usize> = if n <= 7 {
             (0..n).collect()
@@ -724,12 +733,17 @@ impl Plan {
             critical_load,
             records,
             stop: branch.stop.to_string(),
+            note,
             shapes,
         })
     }
 
+    /// The point's record; past the discretisation's spurious onset (see
+    /// [`PathResult::note`]) without a stability label or a branch point label.
     fn record(&self, d: &Discretisation, bp: &BranchPoint) -> TraceRecord {
         let m = measures(d, &bp.u);
+        let unverified = past_spurious_onset(d, &bp.u).is_some();
+        let index_label = |kind: &SpecialKind| unverified && *kind == SpecialKind::BranchPoint;
         TraceRecord {
             step: bp.step,
             load: bp.p,
@@ -739,9 +753,51 @@ impl Plan {
             tip_rotation: m.tip_rotation,
             mid_deflection: m.mid_deflection,
             end_shortening: m.end_shortening,
-            stable: bp.is_stable(),
-            special: bp.special.as_ref().map(|s| s.kind.name()),
+            stable: if unverified { None } else { bp.is_stable() },
+            special: bp
+                .special
+                .as_ref()
+                .filter(|s| !index_label(&s.kind))
+                .map(|s| s.kind.name()),
             residual: bp.residual,
         }
     }
+}
+
+/// `Some(strain)` when the state's largest compressive principal strain passes the onset of
+/// the discretisation's spurious modes (the strip's elements; never for beams).
+fn past_spurious_onset(d: &Discretisation, u: &[f64]) -> Option<f64> {
+    let onset = d.spurious_onset_strain()?;
+    d.max_compressive_strain(u).filter(|&e| e > onset)
+}
+
+/// [`PathResult::note`]: the first point past the spurious onset and the branch points found
+/// beyond it, or `None` when every point is before it.
+fn unverified_note(d: &Discretisation, branch: &Branch) -> Option<String> {
+    let onset = d.spurious_onset_strain()?;
+    let (first, strain) = branch
+        .points
+        .iter()
+        .find_map(|bp| past_spurious_onset(d, &bp.u).map(|e| (bp.step, e)))?;
+    let hidden: Vec<String> = branch
+        .points
+        .iter()
+        .filter(|bp| bp.step >= first)
+        .filter_map(|bp| {
+            let sp = bp.special.as_ref()?;
+            (sp.kind == SpecialKind::BranchPoint && past_spurious_onset(d, &bp.u).is_some())
+                .then(|| format!("{} at step {}", sp.kind.name(), bp.step))
+        })
+        .collect();
+    Some(format!(
+        "from step {first} on the compressive strain ({strain:.4} there) passes {onset:.4}, \
+         the onset of this mesh's elements' spurious compressed-element modes: stability is not \
+         reported (?) and branch points are not labelled there{} (README, known \
+         limits: elements longer along the axis than thick push the onset back)",
+        if hidden.is_empty() {
+            String::new()
+        } else {
+            format!("; the discretisation found {}", hidden.join(", "))
+        }
+    ))
 }

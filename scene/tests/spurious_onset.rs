@@ -1,0 +1,68 @@
+//! Labels of a plane-strain path past its elements' spurious onset (`PathResult::note`): the
+//! platen column L/H 10 on 80 x 4 Q2 elements (onset 0.1975), post-buckled past 90 degrees of
+//! sway. That every index rise on this branch lies past the onset is checked in
+//! `softbeam-bifurcation`'s `plane_strain` tests; here, that the records claim nothing there.
+
+use softbeam_scene::{RunResult, SceneFile};
+
+const SCENE: &str = r#"
+[beam]
+law = "plane-strain"
+slenderness = 10.0
+[supports]
+left = "platen"
+right = "platen"
+[[load]]
+kind = "end-force"
+at = "right"
+direction = [-1.0, 0.0]
+[analysis]
+kind = "post-buckling"
+mode = 1
+max_points = 45
+max_step = 0.1
+[resolution]
+elements = 80
+thickness_elements = 4
+"#;
+
+#[test]
+fn past_the_spurious_onset_a_strip_path_claims_no_stability_and_no_branch_point() {
+    let p = match SceneFile::from_toml(SCENE).unwrap().run().unwrap() {
+        RunResult::Path(p) => p,
+        other => panic!("{other:?}"),
+    };
+    // Measured: the strain passes the onset at step 34 (sway 0.748, past 90 degrees' 0.763
+    // only a little later); the discretisation finds a branch point at step 39.
+    let first = p
+        .records
+        .iter()
+        .position(|r| r.stable.is_none())
+        .expect("the path passes the onset");
+    assert!(first > 10, "{first}");
+    let before = &p.records[..first];
+    assert_eq!(before[0].special, Some("branch_point"));
+    // The start, a localised branch point, may carry either neighbour's index.
+    assert!(before[1..].iter().all(|r| r.stable == Some(true)));
+    let after = &p.records[first..];
+    assert!(after
+        .iter()
+        .all(|r| r.stable.is_none() && r.special != Some("branch_point")));
+    let note = p.note.expect("a note");
+    assert!(note.contains(&format!("from step {first} on")), "{note}");
+    assert!(note.contains("found branch_point at step"), "{note}");
+}
+
+#[test]
+fn a_beam_path_has_no_note() {
+    let beam = SCENE
+        .replace("plane-strain", "timoshenko")
+        .replace("thickness_elements = 4\n", "");
+    match SceneFile::from_toml(&beam).unwrap().run().unwrap() {
+        RunResult::Path(p) => {
+            assert!(p.note.is_none(), "{:?}", p.note);
+            assert!(p.records.iter().all(|r| r.stable.is_some()));
+        }
+        other => panic!("{other:?}"),
+    }
+}
