@@ -288,9 +288,10 @@ fn past_the_spurious_onset_only_the_strips_index_rises_on_the_post_buckled_plate
     // (2026-12-22): the index stays 0 to strain 0.2125 on the concave face, then jumps by 4 and
     // by 2 at a time (element-scale modes, not a continuum bifurcation). What the scene layer
     // relies on (`PathResult::note`): every point whose index rises lies past the onset, and
-    // the branch does reach such points (so the check is exercised).
+    // the branch does reach such points (so the check is exercised); the continuation
+    // locates none of those rises as a branch point.
     use softbeam_bifurcation::continuation::{
-        fundamental_critical_state, switch_from_critical, ContinuationOptions,
+        fundamental_critical_state, switch_from_critical, ContinuationOptions, SpecialKind,
     };
     let d = platen_column(10.0, 80, 4);
     let onset = d.spurious_onset_strain().unwrap();
@@ -304,6 +305,13 @@ fn past_the_spurious_onset_only_the_strips_index_rises_on_the_post_buckled_plate
     let mut risen = 0;
     for pt in br.points.iter().skip(1) {
         let strain = d.max_compressive_strain(&pt.u).unwrap();
+        // Index changes past the onset are not located as branch points.
+        if let Some(sp) = &pt.special {
+            assert!(
+                sp.kind != SpecialKind::BranchPoint || strain <= onset,
+                "branch point at strain {strain}"
+            );
+        }
         if pt.stability_index != Some(0) {
             risen += 1;
             assert!(

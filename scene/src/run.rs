@@ -4,8 +4,9 @@
 use crate::scene_file::{AnalysisPlan, Method, Model, Plan, SceneFile, SceneFileError, Units};
 use serde::Serialize;
 use softbeam_bifurcation::continuation::{
-    fundamental_critical_state, measures, switch_from_critical, Branch, BranchPoint, Continuation,
-    ContinuationOptions, MonitorBound, Quantity, SpecialKind, SwitchError,
+    fundamental_critical_state, measures, past_spurious_onset, switch_from_critical, Branch,
+    BranchPoint, Continuation, ContinuationOptions, MonitorBound, Quantity, SpecialKind,
+    SwitchError,
 };
 use softbeam_bifurcation::critical::{
     critical_points, CriticalError, CriticalKind, CriticalOptions,
@@ -165,9 +166,10 @@ pub struct PathResult {
     /// from the first point whose largest compressive principal strain passes the onset of its
     /// elements' spurious compressed-element modes
     /// ([`softbeam_incremental::DiscreteProblem::spurious_onset_strain`]), `stable` is `None`
-    /// and no branch point is labelled (the ones the discretisation found are listed here):
-    /// there the stability index counts the elements' own modes, not the continuum's. Folds
-    /// (a turn of the load along the computed path, not read from the index) stay labelled.
+    /// and no branch point is located or labelled (the continuation does not locate index
+    /// changes there; the note gives how far the index rose): there the stability index
+    /// counts the elements' own modes, not the continuum's. Folds (a turn of the load along
+    /// the computed path, not read from the index) stay labelled.
     pub note: Option<String>,
     /// Deformed shapes at up to 7 points along the path.
     pub shapes: Vec<Shape>,
@@ -764,40 +766,32 @@ impl Plan {
     }
 }
 
-/// `Some(strain)` when the state's largest compressive principal strain passes the onset of
-/// the discretisation's spurious modes (the strip's elements; never for beams).
-fn past_spurious_onset(d: &Discretisation, u: &[f64]) -> Option<f64> {
-    let onset = d.spurious_onset_strain()?;
-    d.max_compressive_strain(u).filter(|&e| e > onset)
-}
-
-/// [`PathResult::note`]: the first point past the spurious onset and the branch points found
-/// beyond it, or `None` when every point is before it.
+/// [`PathResult::note`]: the first point past the spurious onset and the largest stability
+/// index of the discretisation beyond it, or `None` when every point is before it.
 fn unverified_note(d: &Discretisation, branch: &Branch) -> Option<String> {
     let onset = d.spurious_onset_strain()?;
     let (first, strain) = branch
         .points
         .iter()
         .find_map(|bp| past_spurious_onset(d, &bp.u).map(|e| (bp.step, e)))?;
-    let hidden: Vec<String> = branch
-        .points
-        .iter()
-        .filter(|bp| bp.step >= first)
-        .filter_map(|bp| {
-            let sp = bp.special.as_ref()?;
-            (sp.kind == SpecialKind::BranchPoint && past_spurious_onset(d, &bp.u).is_some())
-                .then(|| format!("{} at step {}", sp.kind.name(), bp.step))
-        })
-        .collect();
+    let index = |bp: &BranchPoint| bp.stability_index.unwrap_or(0);
+    let before = first
+        .checked_sub(1)
+        .and_then(|i| branch.points.get(i))
+        .map_or(0, index);
+    let most = branch.points[first..].iter().map(index).max().unwrap_or(0);
     Some(format!(
         "from step {first} on the compressive strain ({strain:.4} there) passes {onset:.4}, \
          the onset of this mesh's elements' spurious compressed-element modes: stability is not \
-         reported (?) and branch points are not labelled there{} (README, known \
+         reported (?) and branch points are neither located nor labelled there{} (README, known \
          limits: elements longer along the axis than thick push the onset back)",
-        if hidden.is_empty() {
-            String::new()
+        if most > before {
+            format!(
+                "; the discretisation's stability index rises from {before} to {most}, \
+                 counting the elements' own modes"
+            )
         } else {
-            format!("; the discretisation found {}", hidden.join(", "))
+            String::new()
         }
     ))
 }

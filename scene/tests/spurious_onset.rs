@@ -32,8 +32,8 @@ fn past_the_spurious_onset_a_strip_path_claims_no_stability_and_no_branch_point(
         RunResult::Path(p) => p,
         other => panic!("{other:?}"),
     };
-    // Measured: the strain passes the onset at step 34 (sway 0.748, past 90 degrees' 0.763
-    // only a little later); the discretisation finds a branch point at step 39.
+    // Measured: the strain passes the onset at step 34 (sway 0.748; 90 degrees is 0.763);
+    // the discretisation's index rises to 4 by step 44.
     let first = p
         .records
         .iter()
@@ -50,7 +50,7 @@ fn past_the_spurious_onset_a_strip_path_claims_no_stability_and_no_branch_point(
         .all(|r| r.stable.is_none() && r.special != Some("branch_point")));
     let note = p.note.expect("a note");
     assert!(note.contains(&format!("from step {first} on")), "{note}");
-    assert!(note.contains("found branch_point at step"), "{note}");
+    assert!(note.contains("stability index rises from 0 to"), "{note}");
 }
 
 #[test]

@@ -7,7 +7,7 @@
 //! | event | detected when | test function |
 //! |---|---|---|
 //! | fold | `dp/ds` changes sign | `t_p(sigma)` (the bordered tangent's load component) |
-//! | branch point | stability index changes, no fold | `+-|lambda_0|`: the eigenvalue of `K` nearest zero, signed `+` while the index equals `A`'s |
+//! | branch point | stability index changes, no fold, `B` before the discretisation's spurious onset (`past_spurious_onset`) | `+-|lambda_0|`: the eigenvalue of `K` nearest zero, signed `+` while the index equals `A`'s |
 //! | convexity loss | first Gauss point with `is_convex` false | the smallest convexity margin over the Gauss points (`SectionLaw::convexity_margin`); `+1` convex, `-1` not (bisection) where its signs at the ends disagree with `is_convex` |
 //! | load bound | `p` passes `p_min` / `p_max` | `p - bound` |
 //! | monitor bound | `|q|` reaches the bound | `|q| - bound` |
@@ -16,12 +16,18 @@
 //! each evaluation one corrector solve (`O(N)`), until the bracket is below
 //! `localisation_tol * ds` or `max_localisation_iterations` is reached (then the special point
 //! is reported with `localised = false` and its bracket). A fold together with an index change
-//! of 2 or more in one step is split by halving the step first (`needs_separation`).
+//! of 2 or more in one step is split by halving the step first (`needs_separation`), unless `B`
+//! is past the spurious onset. Past it (the strip's elements under a compressive strain beyond
+//! their tabulated onset) index changes are neither located nor separated: on the post-buckled
+//! platen column (L/H 10, 80 x 4) they come 2 to 8 at a time, element-scale modes, and locating
+//! each took most of a long trace's time.
 
 use super::options::ContinuationOptions;
 use super::palc::{Continuation, Solved, State};
-use super::{convexity_margin, first_non_convex, SpecialKind, SpecialPoint, StopReason};
-use softbeam_incremental::Linearisation;
+use super::{
+    convexity_margin, first_non_convex, past_spurious_onset, SpecialKind, SpecialPoint, StopReason,
+};
+use softbeam_incremental::{Discretisation, Linearisation};
 
 /// One event found inside a step, ready to deliver.
 pub(crate) struct Event {
@@ -52,6 +58,7 @@ pub(crate) fn base_slope(wp: f64, a: &super::palc::Base, b: &State) -> f64 {
 
 /// True when a fold and a stability change of two or more share one step: halve to separate.
 pub(crate) fn needs_separation(
+    disc: &Discretisation,
     opts: &ContinuationOptions,
     wp: f64,
     a: &super::palc::Base,
@@ -61,7 +68,7 @@ pub(crate) fn needs_separation(
         return false;
     }
     match (a.index, b.index) {
-        (Some(i), Some(j)) => i.abs_diff(j) >= 2,
+        (Some(i), Some(j)) => i.abs_diff(j) >= 2 && past_spurious_onset(disc, &b.u).is_none(),
         _ => false,
     }
 }
@@ -277,7 +284,8 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
     let fold = opts.detect_folds && slope_a * b.st.tangent.p < 0.0;
     let bp = opts.detect_branch_points
         && !fold
-        && matches!((base.index, b.st.index), (Some(i), Some(j)) if i != j);
+        && matches!((base.index, b.st.index), (Some(i), Some(j)) if i != j)
+        && past_spurious_onset(disc, &b.st.u).is_none();
     let b_state = if bp {
         // The branch-point test needs K at both ends: A's from a zero step.
         let ia = base.index;

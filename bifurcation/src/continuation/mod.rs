@@ -257,6 +257,16 @@ pub fn first_non_convex(disc: &Discretisation, u: &[f64]) -> Option<(f64, Strain
     disc.strains(u).into_iter().find(|(_, e)| !law.is_convex(e))
 }
 
+/// `Some(strain)` when state `u`'s largest compressive principal strain passes the onset of
+/// the discretisation's own spurious instabilities
+/// ([`DiscreteProblem::spurious_onset_strain`](softbeam_incremental::DiscreteProblem::spurious_onset_strain);
+/// the strip's elements, never a beam): past it the stability index counts the elements'
+/// modes as well as the continuum's, so its changes are not located as branch points.
+pub fn past_spurious_onset(disc: &Discretisation, u: &[f64]) -> Option<f64> {
+    let onset = disc.spurious_onset_strain()?;
+    disc.max_compressive_strain(u).filter(|&e| e > onset)
+}
+
 /// The smallest [`SectionLaw::convexity_margin`](softbeam_model::SectionLaw::convexity_margin)
 /// over the Gauss points of state `u` (none without a section law): a continuous test function
 /// whose sign change locates the first convexity loss.

@@ -493,8 +493,13 @@ impl<'a> Continuation<'a> {
                         .inner(&self.base.t.u, self.base.t.p, &t.u, t.p)
                         .clamp(-1.0, 1.0);
                     let angle = c.acos();
-                    let sep =
-                        events::needs_separation(&self.opts, self.metric.wp, &self.base, &sol.st);
+                    let sep = events::needs_separation(
+                        self.disc,
+                        &self.opts,
+                        self.metric.wp,
+                        &self.base,
+                        &sol.st,
+                    );
                     if (angle > o.max_angle || sep) && ds > o.ds_min {
                         self.rejected += 1;
                         ds = (ds * 0.5).max(o.ds_min);
