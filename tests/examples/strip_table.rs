@@ -138,13 +138,21 @@ enum StripValue {
     Failed(String),
 }
 
+/// The largest relative estimate `|Q_8 - Q_4| / |Q_8|` of a strip value the table uses as a
+/// reference: the laws' errors in it span 0.03% to 16%, so a reference less certain than 5%
+/// cannot rank them; such a row gives the three meshes' values instead (the platen column at
+/// L/H 5 to 90 degrees: 3.4e-1, past the elements' spurious onset on every mesh).
+const STRIP_ESTIMATE_MAX: f64 = 5e-2;
+
 impl StripValue {
     fn from_meshes(vals: &[Result<f64, String>]) -> StripValue {
         match vals {
-            [_, Ok(mid), Ok(fine)] => StripValue::Converged {
-                value: *fine,
-                error: (fine - mid).abs(),
-            },
+            [_, Ok(mid), Ok(fine)] if (fine - mid).abs() <= STRIP_ESTIMATE_MAX * fine.abs() => {
+                StripValue::Converged {
+                    value: *fine,
+                    error: (fine - mid).abs(),
+                }
+            }
             _ => StripValue::Failed(
                 vals.iter()
                     .zip(STRIP_NY)
