@@ -66,3 +66,48 @@ fn a_beam_path_has_no_note() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_step_past_the_onset_does_not_cross_a_fold_onto_another_branch() {
+    // The bonded strip cantilever of docs/strip.md (L/H 5, 40 x 8 graded 8:1, tip force to
+    // F L^2/EI = 10): its corner passes the spurious onset at step 21 and the branch turns at
+    // F L^2/EI = 4.9124 (full localisation of the index changes found that fold, and so do the
+    // continuity checks that replace it). With no check, the step from 4.87 went to 5.07 on
+    // another branch and the path ran on to an inverted element at 5.53 without a fold. The
+    // bound 5.0 lies between the fold and the crossed step.
+    let toml = r#"
+[beam]
+law = "plane-strain"
+slenderness = 5.0
+[supports]
+left = "clamped"
+right = "free"
+[[load]]
+kind = "end-force"
+at = "right"
+direction = [0.0, -1.0]
+[analysis]
+kind = "path"
+max_load_ei = 10.0
+max_points = 80
+[resolution]
+elements = 40
+thickness_elements = 8
+grading = 8.0
+"#;
+    let p = match SceneFile::from_toml(toml).unwrap().run().unwrap() {
+        RunResult::Path(p) => p,
+        other => panic!("{other:?}"),
+    };
+    let fold = p
+        .records
+        .iter()
+        .position(|r| r.special == Some("fold"))
+        .expect("a fold");
+    let peak = p.records[..=fold]
+        .iter()
+        .map(|r| r.load_ei)
+        .fold(0.0, f64::max);
+    assert!(peak < 5.0, "the path reached F L^2/EI = {peak} before its fold");
+    assert!(p.note.is_some());
+}
