@@ -346,6 +346,9 @@ pub fn trace(
         ));
     }
     eprintln!("{} points; stop: {}", p.records.len(), p.stop);
+    if let Some(n) = &p.note {
+        eprintln!("note: {n}");
+    }
     if let Some(f) = plot_file {
         plot_result(f, &RunResult::Path(p))?;
     }

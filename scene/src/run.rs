@@ -767,27 +767,35 @@ impl Plan {
 }
 
 /// [`PathResult::note`]: the first point past the spurious onset and the largest stability
-/// index of the discretisation beyond it, or `None` when every point is before it.
+/// index of the discretisation at the points past it, or `None` when every point is before it.
 fn unverified_note(d: &Discretisation, branch: &Branch) -> Option<String> {
     let onset = d.spurious_onset_strain()?;
-    let (first, strain) = branch
+    let past: Vec<Option<f64>> = branch
         .points
         .iter()
-        .find_map(|bp| past_spurious_onset(d, &bp.u).map(|e| (bp.step, e)))?;
+        .map(|bp| past_spurious_onset(d, &bp.u))
+        .collect();
+    let i = past.iter().position(Option::is_some)?;
+    let (first, strain) = (branch.points[i].step, past[i].unwrap_or(onset));
     let index = |bp: &BranchPoint| bp.stability_index.unwrap_or(0);
-    let before = first
-        .checked_sub(1)
-        .and_then(|i| branch.points.get(i))
-        .map_or(0, index);
-    let most = branch.points[first..].iter().map(index).max().unwrap_or(0);
+    let before = i.checked_sub(1).map_or(0, |j| index(&branch.points[j]));
+    let most = branch
+        .points
+        .iter()
+        .zip(&past)
+        .filter(|(_, e)| e.is_some())
+        .map(|(bp, _)| index(bp))
+        .max()
+        .unwrap_or(0);
     Some(format!(
-        "from step {first} on the compressive strain ({strain:.4} there) passes {onset:.4}, \
-         the onset of this mesh's elements' spurious compressed-element modes: stability is not \
-         reported (?) and branch points are neither located nor labelled there{} (README, known \
-         limits: elements longer along the axis than thick push the onset back)",
+        "at the points whose compressive strain passes {onset:.4}, the onset of this mesh's \
+         elements' spurious compressed-element modes (the first: step {first}, strain \
+         {strain:.4}), stability is not reported (?) and branch points are neither located nor \
+         labelled{} (README, known limits: elements longer along the axis than thick push the \
+         onset back)",
         if most > before {
             format!(
-                "; the discretisation's stability index rises from {before} to {most}, \
+                "; there the discretisation's stability index rises from {before} to {most}, \
                  counting the elements' own modes"
             )
         } else {

@@ -49,7 +49,10 @@ fn past_the_spurious_onset_a_strip_path_claims_no_stability_and_no_branch_point(
         .iter()
         .all(|r| r.stable.is_none() && r.special != Some("branch_point")));
     let note = p.note.expect("a note");
-    assert!(note.contains(&format!("from step {first} on")), "{note}");
+    assert!(
+        note.contains(&format!("(the first: step {first},")),
+        "{note}"
+    );
     assert!(note.contains("stability index rises from 0 to"), "{note}");
 }
 
@@ -108,6 +111,9 @@ grading = 8.0
         .iter()
         .map(|r| r.load_ei)
         .fold(0.0, f64::max);
-    assert!(peak < 5.0, "the path reached F L^2/EI = {peak} before its fold");
+    assert!(
+        peak < 5.0,
+        "the path reached F L^2/EI = {peak} before its fold"
+    );
     assert!(p.note.is_some());
 }
