@@ -182,6 +182,44 @@ def test_run_matches_cli_json_on_examples(cli, root, name):
             assert col == want_col, key
 
 
+STRIP_PAST_ONSET = """
+[beam]
+law = "plane-strain"
+slenderness = 10.0
+[supports]
+left = "platen"
+right = "platen"
+[[load]]
+kind = "end-force"
+at = "right"
+direction = [-1.0, 0.0]
+[analysis]
+kind = "post-buckling"
+max_points = 45
+max_step = 0.1
+[resolution]
+elements = 40
+thickness_elements = 2
+"""
+
+
+def test_strip_path_past_the_spurious_onset_has_a_note_and_no_stability_claim(cli, tmp_path):
+    # The platen column L/H 10 on 40 x 2 Q2 passes its elements' spurious onset (strain
+    # 0.1975, at step 38) past 90 degrees of sway: from there `stable` is None and the note
+    # says so.
+    r = softbeam.run(STRIP_PAST_ONSET)
+    assert isinstance(r["note"], str) and "onset" in r["note"]
+    stable = r["records"]["stable"]
+    first = stable.index(None)
+    assert first > 10 and all(v is None for v in stable[first:])
+    assert all(v is True for v in stable[1:first])
+    assert "branch_point" not in r["records"]["special"][first:]
+    scene = tmp_path / "strip.toml"
+    scene.write_text(STRIP_PAST_ONSET)
+    out = subprocess.run([cli, "run", str(scene), "--format", "json"], capture_output=True, text=True, check=True).stdout
+    assert json.loads(out)["note"] == r["note"]
+
+
 @pytest.mark.parametrize(
     "scene, key",
     [
