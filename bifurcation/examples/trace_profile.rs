@@ -7,8 +7,8 @@
 //! platens instead (the slab's supports, L/H = 10, `ELEMENTS x NY` Q2 elements, uniform), the
 //! same default options with `POINTS` points (default 100): the strip's points per second
 //! (issue 13). The first 20 points stay below the elements' spurious onset (strain 0.19 of
-//! 0.1975-0.2275); further on, the spurious branch points' localisation and the rejected steps
-//! near the 40 x 4 mesh's fold (`p = 0.0485`) dominate the run.
+//! 0.1975-0.2275); further on, each step whose index changes past it adds the continuity check
+//! of `continuation::events` (4 correctors).
 //!
 //! `cargo run --release -p softbeam-bifurcation --example trace_profile [-- ELEMENTS [strip NY [POINTS]]]`
 //! Profile: `valgrind --tool=callgrind target/release/examples/trace_profile`.

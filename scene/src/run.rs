@@ -637,7 +637,18 @@ impl Plan {
         mut on_record: impl FnMut(&TraceRecord) -> ControlFlow<()>,
     ) -> Result<PathResult, RunError> {
         let d = self.discretisation()?;
-        let mut observer = |bp: &BranchPoint| on_record(&self.record(&d, bp));
+        // Each delivered point's record and spurious-onset strain, computed once: streamed to
+        // `on_record` and kept for the result.
+        let mut records: Vec<TraceRecord> = Vec::new();
+        let mut past: Vec<Option<f64>> = Vec::new();
+        let mut observer = |bp: &BranchPoint| {
+            let e = past_spurious_onset(&d, &bp.u);
+            let r = self.record(&d, bp, e.is_some());
+            let flow = on_record(&r);
+            records.push(r);
+            past.push(e);
+            flow
+        };
         let (branch, kind, critical_load): (Branch, &'static str, Option<f64>) = match &self
             .analysis
         {
@@ -698,9 +709,8 @@ impl Plan {
                 ))
             }
         };
-        let records: Vec<TraceRecord> =
-            branch.points.iter().map(|bp| self.record(&d, bp)).collect();
-        let note = unverified_note(&d, &branch);
+        debug_assert_eq!(records.len(), branch.points.len());
+        let note = unverified_note(&d, &branch, &past);
         let n = branch.points.len();
         let picks: Vec<usize> = if n <= 7 {
             (0..n).collect()
@@ -740,12 +750,10 @@ impl Plan {
         })
     }
 
-    /// The point's record; past the discretisation's spurious onset (see
-    /// [`PathResult::note`]) without a stability label or a branch point label.
-    fn record(&self, d: &Discretisation, bp: &BranchPoint) -> TraceRecord {
+    /// The point's record; `unverified` (past the discretisation's spurious onset, see
+    /// [`PathResult::note`]): without a stability label or a branch point label.
+    fn record(&self, d: &Discretisation, bp: &BranchPoint, unverified: bool) -> TraceRecord {
         let m = measures(d, &bp.u);
-        let unverified = past_spurious_onset(d, &bp.u).is_some();
-        let index_label = |kind: &SpecialKind| unverified && *kind == SpecialKind::BranchPoint;
         TraceRecord {
             step: bp.step,
             load: bp.p,
@@ -759,7 +767,7 @@ impl Plan {
             special: bp
                 .special
                 .as_ref()
-                .filter(|s| !index_label(&s.kind))
+                .filter(|s| !(unverified && s.kind == SpecialKind::BranchPoint))
                 .map(|s| s.kind.name()),
             residual: bp.residual,
         }
@@ -768,21 +776,20 @@ impl Plan {
 
 /// [`PathResult::note`]: the first point past the spurious onset and the largest stability
 /// index of the discretisation at the points past it, or `None` when every point is before it.
-fn unverified_note(d: &Discretisation, branch: &Branch) -> Option<String> {
+/// `past[i]`: [`past_spurious_onset`] of `branch.points[i]`.
+fn unverified_note(d: &Discretisation, branch: &Branch, past: &[Option<f64>]) -> Option<String> {
     let onset = d.spurious_onset_strain()?;
-    let past: Vec<Option<f64>> = branch
-        .points
+    let (i, strain) = past
         .iter()
-        .map(|bp| past_spurious_onset(d, &bp.u))
-        .collect();
-    let i = past.iter().position(Option::is_some)?;
-    let (first, strain) = (branch.points[i].step, past[i].unwrap_or(onset));
+        .enumerate()
+        .find_map(|(i, e)| e.map(|e| (i, e)))?;
+    let first = branch.points[i].step;
     let index = |bp: &BranchPoint| bp.stability_index.unwrap_or(0);
     let before = i.checked_sub(1).map_or(0, |j| index(&branch.points[j]));
     let most = branch
         .points
         .iter()
-        .zip(&past)
+        .zip(past)
         .filter(|(_, e)| e.is_some())
         .map(|(bp, _)| index(bp))
         .max()

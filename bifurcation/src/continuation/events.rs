@@ -295,9 +295,10 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
     let index_changed = opts.detect_branch_points
         && !fold
         && matches!((base.index, b.st.index), (Some(i), Some(j)) if i != j);
-    let spurious = past_spurious_onset(disc, &b.st.u).is_some();
+    // (An `O(N)` pass over the strip's Gauss points: only for a step whose index changed.)
+    let spurious = index_changed && past_spurious_onset(disc, &b.st.u).is_some();
     let bp = index_changed && !spurious;
-    if index_changed && spurious {
+    if spurious {
         // Not located, but the step must still join A to B: bisection on the index, and a
         // corrector that fails inside the bracket makes the step suspect, as in `localise`.
         let (mut lo, mut hi) = (0.0, ds);
