@@ -118,9 +118,32 @@ impl BandMatrix {
         y
     }
 
-    /// Largest absolute entry.
+    /// `(K x, |K| |x|)` in one pass over the band, each entry bit for bit that of
+    /// [`Self::mul_vec`] and [`Self::abs_mul_vec`] (the same operations in the same order):
+    /// the two products of a backward-error check. Cost `4 n (kd + 1)` multiply-adds.
+    pub fn mul_vec_and_abs(&self, x: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let mut y = vec![0.0; self.n];
+        let mut z = vec![0.0; self.n];
+        for j in 0..self.n {
+            let base = j * (self.kd + 1);
+            let (xj, axj) = (x[j], x[j].abs());
+            y[j] += self.data[base] * xj;
+            z[j] += self.data[base].abs() * axj;
+            for d in 1..=self.kd.min(self.n - 1 - j) {
+                let a = self.data[base + d];
+                let aa = a.abs();
+                y[j + d] += a * xj;
+                y[j] += a * x[j + d];
+                z[j + d] += aa * axj;
+                z[j] += aa * x[j + d].abs();
+            }
+        }
+        (y, z)
+    }
+
+    /// Largest absolute entry (NaN if an entry is NaN), as [`crate::newton::norm_inf`].
     pub fn max_abs(&self) -> f64 {
-        self.data.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+        crate::newton::max_abs(&self.data)
     }
 
     /// The diagonal.
@@ -1088,6 +1111,18 @@ mod tests {
             indefinite_checked >= 10,
             "only {indefinite_checked} indefinite cases"
         );
+    }
+
+    #[test]
+    fn fused_products_equal_the_separate_ones_bit_for_bit() {
+        let mut rng = Rng(7);
+        for (n, kd) in [(1, 0), (5, 2), (40, 8), (37, 11)] {
+            let k = random_band(n, kd, false, 0.0, &mut rng);
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin() - 0.2).collect();
+            let (y, z) = k.mul_vec_and_abs(&x);
+            assert_eq!(y, k.mul_vec(&x));
+            assert_eq!(z, k.abs_mul_vec(&x));
+        }
     }
 
     #[test]

@@ -665,6 +665,19 @@ impl BeamDiscretisation {
         }
     }
 
+    /// The strain alone at `q` (the same values as [`Self::strain_point`]'s; the Timoshenko
+    /// family without its Jacobian and Hessians, which the per-point convexity check and the
+    /// measures do not need).
+    fn strain_at(&self, q: &Vector4<f64>) -> Strain {
+        match self.family {
+            Family::Timoshenko { .. } => {
+                kinematics::TimoshenkoPoint::new([q[0], q[1], q[2], q[3]], self.scene.slenderness)
+                    .strain
+            }
+            Family::EulerBernoulli => self.strain_point(q).strain,
+        }
+    }
+
     /// Energy, residual and tangent of the law's internal energy plus the loads.
     pub fn evaluate(&self, u: &[f64], p: f64, need: Need) -> Result<Evaluation, EvalError> {
         let mut k = need.tangent.then(|| BandMatrix::zeros(self.ndof, self.kd));
@@ -987,7 +1000,7 @@ impl BeamDiscretisation {
             let d = self.gather(e, u);
             for g in 0..self.reference.nq {
                 let q = self.q_gauss(h, g, &d);
-                out.push((self.gauss_x(xa, h, g), self.strain_point(&q).strain));
+                out.push((self.gauss_x(xa, h, g), self.strain_at(&q)));
             }
         }
         out

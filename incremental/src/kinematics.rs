@@ -66,7 +66,7 @@ impl TimoshenkoPoint {
     #[inline]
     pub fn new(q: [f64; 4], s: f64) -> Self {
         let [du, dv, phi, dphi] = q;
-        let (sp, cp) = phi.sin_cos();
+        let (sp, cp) = crate::trig::sin_cos(phi);
         let ext = du * cp - versine(sp, cp) + dv * sp;
         let gamma = -(1.0 + du) * sp + dv * cp;
         Self {

@@ -30,6 +30,7 @@ pub mod scene;
 pub mod shape;
 pub mod strip;
 pub mod strip_problem;
+pub mod trig;
 
 pub use discretisation::{BeamDiscretisation, EvalError, Evaluation, Family, Need};
 pub use linearisation::{EigenPair, Linearisation, LinearisationError};

@@ -106,8 +106,7 @@ impl Checked {
 
     /// `max_i |b - K x|_i / (|K| |x| + |b|)_i` and the residual `b - K x`.
     fn backward_error(&self, x: &[f64], b: &[f64]) -> (f64, Vec<f64>) {
-        let kx = self.k.mul_vec(x);
-        let scale = self.k.abs_mul_vec(x);
+        let (kx, scale) = self.k.mul_vec_and_abs(x);
         let mut worst = 0.0f64;
         let r: Vec<f64> = kx
             .iter()

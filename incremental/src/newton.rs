@@ -157,9 +157,40 @@ pub fn norm2(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-/// `||x||_inf`.
+/// `||x||_inf`; NaN if an entry is NaN (`f64::max` would skip it, and a residual with a NaN
+/// entry would then look small).
+///
+/// Four independent maxima by plain comparisons (vectorised; `f64::max`'s NaN rule keeps a
+/// fold from vectorising: the corrector's norms were 1.7% of a trace's instructions), and a
+/// NaN check by `sum 0 |x_i|` (zero unless an entry is NaN or infinite; the exact
+/// reason is then looked up).
 pub fn norm_inf(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    max_abs(x)
+}
+
+/// `max_i |x_i|` as [`norm_inf`] (shared with [`crate::band::BandMatrix::max_abs`]).
+pub(crate) fn max_abs(x: &[f64]) -> f64 {
+    let mut m = [0.0f64; 4];
+    let mut poison = [0.0f64; 4];
+    let mut chunks = x.chunks_exact(4);
+    for c in &mut chunks {
+        for i in 0..4 {
+            let a = c[i].abs();
+            m[i] = if a > m[i] { a } else { m[i] };
+            poison[i] += a * 0.0;
+        }
+    }
+    let mut top = m[0].max(m[1]).max(m[2].max(m[3]));
+    let mut bad = poison.iter().sum::<f64>().is_nan();
+    for v in chunks.remainder() {
+        let a = v.abs();
+        top = if a > top { a } else { top };
+        bad |= a.is_nan();
+    }
+    if bad && x.iter().any(|v| v.is_nan()) {
+        return f64::NAN;
+    }
+    top
 }
 
 /// The convergence test of one iterate (module docs).
@@ -505,6 +536,22 @@ mod tests {
         assert!(!c.holds());
         let e = solve_problem(&pb, &[1.0, 1.0], 0.0, &opts, &mut Stats::default()).unwrap();
         assert_eq!(e.iterations, 1);
+    }
+
+    #[test]
+    fn norm_inf_is_the_largest_magnitude_and_keeps_nan_and_infinity() {
+        for n in 0..12 {
+            let x: Vec<f64> = (0..n).map(|i| ((i * 7) % 5) as f64 - 2.5).collect();
+            let plain = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert_eq!(norm_inf(&x), plain);
+            for k in 0..n {
+                let mut y = x.clone();
+                y[k] = f64::NAN;
+                assert!(norm_inf(&y).is_nan(), "n {n}, NaN at {k}");
+                y[k] = f64::NEG_INFINITY;
+                assert_eq!(norm_inf(&y), f64::INFINITY, "n {n}, -inf at {k}");
+            }
+        }
     }
 
     #[test]

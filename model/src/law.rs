@@ -57,7 +57,7 @@ pub trait SectionLaw: std::fmt::Debug + Send + Sync {
                 m[i][j] = t[(idx[i], idx[j])];
             }
         }
-        cholesky_succeeds(m, n)
+        leading_minors_positive(m, n)
     }
 
     /// The smallest eigenvalue of the tangent restricted to the free components (units of the
@@ -98,31 +98,28 @@ fn free_index(shear: Constraint, extension: Constraint) -> ([usize; 3], usize) {
     (idx, n + 1)
 }
 
-/// True when the leading `n x n` block of the symmetric `m` has a Cholesky factor (is
-/// positive definite): the column-oriented algorithm of `nalgebra::Cholesky::new` on the
-/// lower triangle, on the stack (the continuation checks every Gauss point of every accepted
-/// point; the heap-allocated version was 7% of a trace). Fails on a zero, negative or NaN
-/// pivot, as nalgebra's does.
-fn cholesky_succeeds(mut m: [[f64; 3]; 3], n: usize) -> bool {
-    for j in 0..n {
-        for k in 0..j {
-            let factor = -m[j][k];
-            for row in m.iter_mut().take(n).skip(j) {
-                row[j] += factor * row[k];
-            }
-        }
-        let diag = m[j][j];
-        // Rejects NaN too.
-        if diag.is_nan() || diag <= 0.0 {
-            return false;
-        }
-        let denom = diag.sqrt();
-        m[j][j] = denom;
-        for row in m.iter_mut().take(n).skip(j + 1) {
-            row[j] /= denom;
-        }
+/// True when the leading `n x n` block of the symmetric `m` (lower triangle read) is positive
+/// definite, by Sylvester's criterion: its leading principal minors `m00`,
+/// `m00 m11 - m10^2` and the determinant are all positive (a NaN fails). No square root or
+/// division, about 20 flops: the continuation checks every Gauss point of every accepted
+/// point (the stack Cholesky it replaces cost about 200 instructions a call, 2.3% of a trace's
+/// instructions). It decides as nalgebra's `cholesky().is_some()` except within round-off of
+/// singular (test below, 4000 matrices within 1e-3 of singular).
+fn leading_minors_positive(m: [[f64; 3]; 3], n: usize) -> bool {
+    // (`d > 0.0` is false for NaN.)
+    let d1 = m[0][0];
+    if n == 1 || d1.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return d1 > 0.0;
     }
-    true
+    // 2x2 minor, and the cofactors of the last row for the determinant.
+    let d2 = d1 * m[1][1] - m[1][0] * m[1][0];
+    if n == 2 || d2.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return d2 > 0.0;
+    }
+    let c0 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
+    let c1 = m[1][0] * m[2][0] - d1 * m[2][1];
+    let d3 = m[2][0] * c0 + m[2][1] * c1 + m[2][2] * d2;
+    d3 > 0.0
 }
 
 /// Indices (into `(a, gamma, kappa)`) of the components a law leaves free.
@@ -150,7 +147,7 @@ pub(crate) fn check_basic(e: &Strain) -> Result<(), LawLimit> {
 
 #[cfg(test)]
 mod convexity_tests {
-    use super::cholesky_succeeds;
+    use super::leading_minors_positive;
 
     /// The stack Cholesky test decides as nalgebra's `cholesky().is_some()` on random
     /// symmetric matrices of size 1-3, half of them shifted to within 1e-3 of singular
@@ -181,7 +178,11 @@ mod convexity_tests {
                 }
             }
             let expected = m.clone().cholesky().is_some();
-            assert_eq!(cholesky_succeeds(arr, n), expected, "case {case}: {m}");
+            assert_eq!(
+                leading_minors_positive(arr, n),
+                expected,
+                "case {case}: {m}"
+            );
             if expected {
                 yes += 1;
             } else {
