@@ -27,7 +27,8 @@
 use super::options::ContinuationOptions;
 use super::palc::{Continuation, Solved, State};
 use super::{
-    convexity_margin, first_non_convex, past_spurious_onset, SpecialKind, SpecialPoint, StopReason,
+    convexity_margin, first_non_convex, least_convex, past_spurious_onset, SpecialKind,
+    SpecialPoint, StopReason,
 };
 use softbeam_incremental::{Discretisation, Linearisation};
 
@@ -58,11 +59,11 @@ const EIG_TOL: f64 = 1e-12;
 /// over the step, `p_B - p_A`. A branch that leaves `A` with `dp/ds = 0`, ends below `p_A` and
 /// arrives at `B` with `dp/ds > 0` turned in between (a subcritical pitchfork whose fold lies
 /// inside the first step); the tangent's zero would hide it.
-pub(crate) fn base_slope(wp: f64, a: &super::palc::Base, b: &State) -> f64 {
+pub(crate) fn base_slope(wp: f64, a: &super::palc::Base, b_p: f64) -> f64 {
     if a.t.p.abs() * wp.sqrt() > 1e-9 {
         a.t.p
     } else {
-        b.p - a.p
+        b_p - a.p
     }
 }
 
@@ -74,7 +75,7 @@ pub(crate) fn needs_separation(
     a: &super::palc::Base,
     b: &State,
 ) -> bool {
-    if !opts.detect_folds || base_slope(wp, a, b) * b.tangent.p >= 0.0 {
+    if !opts.detect_folds || base_slope(wp, a, b.p) * b.tangent.p >= 0.0 {
         return false;
     }
     match (a.index, b.index) {
@@ -290,7 +291,7 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
     let disc = c.disc;
     let mut out: Vec<Event> = Vec::new();
     let mut suspect = false;
-    let slope_a = base_slope(c.metric.wp, &base, &b.st);
+    let slope_a = base_slope(c.metric.wp, &base, b.st.p);
     let fold = opts.detect_folds && slope_a * b.st.tangent.p < 0.0;
     let index_changed = opts.detect_branch_points
         && !fold
@@ -353,6 +354,7 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
         iterations: 0,
         tangent: base.t.clone(),
         index: base.index,
+        lagged: base.lagged,
     };
     if fold {
         // (A zero slope at A gets the sign of `base_slope` and B's magnitude: the first
@@ -402,7 +404,14 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
                 plain(s.st, v)
             };
             let loc = localise(c, ds, pa, pb, !continuous, true, 0.0, &mut test);
-            let (x, strain) = first_non_convex(disc, &loc.probe.state.u).unwrap_or((x, strain));
+            // The located state's first non-convex point; where round-off leaves every margin
+            // there a hair above zero (the localisation stops on a bracket, the convexity test
+            // and the margin can differ in the last bits), its least convex one, the point at
+            // the loss (not `B`'s, past it).
+            let at = &loc.probe.state.u;
+            let (x, strain) = first_non_convex(disc, at)
+                .or_else(|| least_convex(disc, at))
+                .unwrap_or((x, strain));
             let sp = special(
                 c,
                 SpecialKind::LawLimit(super::LawLimitEvent::NonConvex { x, strain }),

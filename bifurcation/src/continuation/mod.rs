@@ -36,7 +36,7 @@ pub use measure::{axial_force_mid, load_ei, measures, Measures};
 pub use options::{
     ContinuationOptions, Direction, Method, MonitorBound, OptionsError, Quantity, MAX_POINTS,
 };
-pub use palc::{Branch, Continuation, ContinuationError, Tangent};
+pub use palc::{Branch, Continuation, ContinuationError, LagStats, Tangent};
 pub use switching::{
     fundamental_critical_state, switch_at, switch_from_critical, CriticalState, SwitchError,
 };
@@ -265,6 +265,19 @@ pub fn first_non_convex(disc: &Discretisation, u: &[f64]) -> Option<(f64, Strain
 pub fn past_spurious_onset(disc: &Discretisation, u: &[f64]) -> Option<f64> {
     let onset = disc.spurious_onset_strain()?;
     disc.max_compressive_strain(u).filter(|&e| e > onset)
+}
+
+/// The Gauss point of state `u` with the smallest
+/// [`SectionLaw::convexity_margin`](softbeam_model::SectionLaw::convexity_margin) (none without a
+/// section law): at a located convexity loss, the point that loses it, also where round-off
+/// leaves its margin a hair above zero and [`first_non_convex`] finds none.
+pub(crate) fn least_convex(disc: &Discretisation, u: &[f64]) -> Option<(f64, Strain)> {
+    let law = disc.law()?;
+    disc.strains(u)
+        .into_iter()
+        .map(|(x, e)| (law.convexity_margin(&e), x, e))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, x, e)| (x, e))
 }
 
 /// The smallest [`SectionLaw::convexity_margin`](softbeam_model::SectionLaw::convexity_margin)

@@ -177,6 +177,24 @@ pub struct ContinuationOptions {
     pub localisation_tol: f64,
     /// Most localisation iterations per special point.
     pub max_localisation_iterations: usize,
+    /// Relative size of a full Newton step (displacements against `||u||_inf`, the load
+    /// against `|p|`) after which the corrector assembles only the residual of the new
+    /// iterate and, if it has converged, keeps the previous iterate's factorisation for the
+    /// point: its tangent (the next predictor) and its stability index, so the point costs no
+    /// factorisation of its own. `0`: never. `[0, 1)`.
+    ///
+    /// The two states are at most this far apart, so the tangent differs from the point's own
+    /// by about as much, and the index can differ only where an eigenvalue of `K` crosses zero
+    /// between them. To keep every event where it is: a lagged point is accepted only with the
+    /// base's index and no fold against the base (else `K` is factored at the point); and
+    /// when the step after a lagged point shows a fold or a stability change, `K` is factored
+    /// at that point first, and if its index or fold sign differ from the lagged ones the
+    /// event lies in that point's lag window, so the step that ended there is computed again
+    /// with exact tangents (its points are held back until then). Default `1e-7`: on the
+    /// 500-point post-buckling trace (200 quadratic elements, L/H 10) 499 of the 505 full
+    /// steps of at most `1e-7` converged at the next residual; 1442 -> 982 factorisations.
+    #[serde(default = "default_lagged_tangent_step")]
+    pub lagged_tangent_step: f64,
 }
 
 impl Default for ContinuationOptions {
@@ -205,8 +223,13 @@ impl Default for ContinuationOptions {
             stop_at_convexity_loss: false,
             localisation_tol: 1e-9,
             max_localisation_iterations: 60,
+            lagged_tangent_step: default_lagged_tangent_step(),
         }
     }
+}
+
+fn default_lagged_tangent_step() -> f64 {
+    1e-7
 }
 
 fn unbounded() -> f64 {
@@ -293,6 +316,13 @@ impl ContinuationOptions {
         if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
             return Err(invalid("rtol", self.rtol, "in (0, 1)"));
         }
+        if !(0.0..1.0).contains(&self.lagged_tangent_step) {
+            return Err(invalid(
+                "lagged_tangent_step",
+                self.lagged_tangent_step,
+                "in [0, 1) (0: never)",
+            ));
+        }
         if let Some(s) = self.load_scale {
             positive("load_scale", s)?;
         }
@@ -377,6 +407,20 @@ mod tests {
                     ..Default::default()
                 },
                 "monitor.quantity.at",
+            ),
+            (
+                ContinuationOptions {
+                    lagged_tangent_step: 1.0,
+                    ..Default::default()
+                },
+                "lagged_tangent_step",
+            ),
+            (
+                ContinuationOptions {
+                    lagged_tangent_step: -1e-7,
+                    ..Default::default()
+                },
+                "lagged_tangent_step",
             ),
         ];
         for (o, field) in cases {

@@ -46,6 +46,21 @@
 //! `W`. This is regular through folds and orients the new tangent along the old one
 //! (`<t, t_A>_W > 0`), so `dp/ds = t_p` changes sign exactly at folds. One extra solve.
 //!
+//! ## Lagged tangents
+//! The factorisation at the converged point is wanted only for its tangent (the next
+//! predictor) and its stability index; the corrector's last full Newton step is usually tiny
+//! (`<= 1e-7` of the state at 499 of 505 such steps of a 500-point trace), so after a full
+//! step of at most [`ContinuationOptions::lagged_tangent_step`] only the residual is
+//! assembled, and a converged point keeps the previous iterate's factorisation, tangent and
+//! index (`lagged`), if that index is the base's and its `dp/ds` shows no fold against the
+//! base. A lagged point is exact except where an eigenvalue of `K` crosses zero inside its
+//! lag window (between the iterate and the point); the next step then shows the change, and
+//! before it is scanned `K` is factored at the lagged point: if its index or fold sign differ,
+//! the step that ended there is computed again with exact tangents and scanned (its points,
+//! held back until then, are replaced; [`Branch::lag`] counts these). Every special point is
+//! thus located by the exact correctors of its own step, as without the lag. The 500-point
+//! trace at 200 elements: 1430 -> 981 factorisations.
+//!
 //! ## Step control
 //! A step is rejected and halved when the corrector fails (domain left, no convergence within
 //! `max_corrector_iterations`, or, from the third iteration on, a residual above the
@@ -153,6 +168,9 @@ pub(crate) struct State {
     pub iterations: usize,
     pub tangent: Tangent,
     pub index: Option<usize>,
+    /// The tangent and index are the previous Newton iterate's (see
+    /// [`ContinuationOptions::lagged_tangent_step`]), consistent with the base's.
+    pub lagged: bool,
 }
 
 /// A corrected equilibrium with its tangent matrix and factorisation.
@@ -177,6 +195,31 @@ pub(crate) struct Base {
     /// the tangents at the base and at the previous point (`None` at the start of a run):
     /// the second-order term of the predictor.
     pub curvature: Option<Tangent>,
+    /// `t` and `index` are those of the last Newton iterate before the base, not yet verified
+    /// at the base itself ([`ContinuationOptions::lagged_tangent_step`]).
+    pub lagged: bool,
+}
+
+/// What a step may have to undo: the base it started from, the step length it was given and
+/// the number of special points before it.
+#[derive(Debug, Clone)]
+struct StepStart {
+    base: Base,
+    ds: f64,
+    specials: usize,
+}
+
+/// Counters of the lagged tangents ([`ContinuationOptions::lagged_tangent_step`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LagStats {
+    /// Accepted points whose tangent and index were the last Newton iterate's.
+    pub lagged_points: usize,
+    /// Such points verified by a factorisation at the point itself, because the next step
+    /// showed a stability change or a fold.
+    pub verified: usize,
+    /// Verifications that found the point's own index or fold sign different: the step that
+    /// ended there was computed again with exact tangents.
+    pub rollbacks: usize,
 }
 
 /// A continuation run: an iterator of [`BranchPoint`]s.
@@ -194,6 +237,15 @@ pub struct Continuation<'a> {
     specials: Vec<SpecialPoint>,
     pub(crate) stats: Stats,
     rejected: usize,
+    /// The start of the last step, while its end is lagged (undone if that end fails its
+    /// verification).
+    last_step: Option<StepStart>,
+    /// Points at the back of `pending` that belong to the last step while its end is lagged:
+    /// held back until the next step has verified or undone it.
+    held: usize,
+    /// The next step uses exact tangents (the redo of an undone step).
+    force_exact: bool,
+    lag: LagStats,
 }
 
 /// A finished run: every delivered point, the special points, the stop reason, work counters.
@@ -209,6 +261,8 @@ pub struct Branch {
     pub stats: Stats,
     /// Rejected (halved) steps.
     pub rejected_steps: usize,
+    /// Lagged-tangent counters.
+    pub lag: LagStats,
 }
 
 impl Branch {
@@ -352,6 +406,7 @@ impl<'a> Continuation<'a> {
                 index: if border { index } else { None },
                 convex,
                 curvature: None,
+                lagged: false,
             },
             ds,
             pending: VecDeque::from([start]),
@@ -360,6 +415,10 @@ impl<'a> Continuation<'a> {
             specials,
             stats,
             rejected: 0,
+            last_step: None,
+            held: 0,
+            force_exact: false,
+            lag: LagStats::default(),
             opts,
         })
     }
@@ -409,6 +468,7 @@ impl<'a> Continuation<'a> {
             stop: self.stop.unwrap_or(StopReason::Observer),
             stats: self.stats,
             rejected_steps: self.rejected,
+            lag: self.lag,
         }
     }
 
@@ -427,14 +487,21 @@ impl<'a> Continuation<'a> {
             &base,
             sigma,
             self.natural_sign,
+            0.0,
             &mut self.stats,
         )
     }
 
     /// The step `sigma` from the base with the second-order predictor (see the module
-    /// documentation), corrected.
+    /// documentation), corrected; lagged tangents allowed unless this is the redo of an
+    /// undone step.
     fn correct_step(&mut self, sigma: f64) -> Result<Solved, StepFailure> {
         let base = self.base.clone();
+        let lag = if self.force_exact {
+            0.0
+        } else {
+            self.opts.lagged_tangent_step
+        };
         correct(
             self.disc,
             &self.opts,
@@ -442,8 +509,61 @@ impl<'a> Continuation<'a> {
             &base,
             sigma,
             self.natural_sign,
+            lag,
             &mut self.stats,
         )
+    }
+
+    /// True when the step from the base to `b` shows a fold or a stability change, the events
+    /// [`events::scan`] locates from the end points' tangents and indices.
+    fn shows_tangent_event(&self, b: &State) -> bool {
+        let fold = self.opts.detect_folds
+            && events::base_slope(self.metric.wp, &self.base, b.p) * b.tangent.p < 0.0;
+        let index = self.opts.detect_branch_points
+            && matches!((self.base.index, b.index), (Some(i), Some(j)) if i != j);
+        fold || index
+    }
+
+    /// Factors `K` at the (lagged) base itself: true when its index and the sign of its
+    /// tangent's `dp/ds` are the lagged ones. The base is then verified; if not, and the step
+    /// that ended there cannot be undone, it takes the exact index (a failed evaluation keeps
+    /// the lagged values).
+    fn verify_base(&mut self) -> bool {
+        self.lag.verified += 1;
+        let (u, p, border) = (self.base.u.clone(), self.base.p, self.base.t.clone());
+        let Ok((_, k)) = evaluate(self.disc, &u, p, &mut self.stats) else {
+            return false;
+        };
+        let Ok(f) = Factor::new(&k) else {
+            return false;
+        };
+        self.stats.factorisations += 1;
+        let Ok(t) = bordered_tangent(self.disc, &self.metric, &f, &u, &border) else {
+            return false;
+        };
+        let index = self.disc.stability_index(&f);
+        let same = index == self.base.index && (t.p >= 0.0) == (border.p >= 0.0);
+        if same || self.last_step.is_none() {
+            self.base.index = index;
+        }
+        same
+    }
+
+    /// Undoes the last step (its end failed [`Self::verify_base`]): drops its held points and
+    /// special points and restarts it from its base with exact tangents.
+    fn undo_last_step(&mut self) -> bool {
+        let Some(start) = self.last_step.take() else {
+            return false;
+        };
+        self.lag.rollbacks += 1;
+        let keep = self.pending.len().saturating_sub(self.held);
+        self.pending.truncate(keep);
+        self.held = 0;
+        self.specials.truncate(start.specials);
+        self.base = start.base;
+        self.ds = start.ds;
+        self.force_exact = true;
+        true
     }
 
     pub(crate) fn base(&self) -> &Base {
@@ -468,6 +588,11 @@ impl<'a> Continuation<'a> {
     /// One accepted step: fills `pending` (special points, then the new point) or sets `stop`.
     fn advance(&mut self) {
         let o = self.opts.clone();
+        let start = StepStart {
+            base: self.base.clone(),
+            ds: self.ds,
+            specials: self.specials.len(),
+        };
         // The base's measures, once per step, only when a measure bound is set.
         let base_measures = (o.max_rotation_step.is_finite() || o.max_load_step.is_finite())
             .then(|| self.disc.measures(&self.base.u));
@@ -478,6 +603,15 @@ impl<'a> Continuation<'a> {
         let (found, sol, angle) = loop {
             match self.correct_step(ds) {
                 Ok(sol) => {
+                    // A lagged base whose step shows a fold or a stability change is checked
+                    // first: if its own index or fold sign differ, the event lies in its lag
+                    // window and its step is computed again exactly.
+                    if self.base.lagged && self.shows_tangent_event(&sol.st) {
+                        if !self.verify_base() && self.undo_last_step() {
+                            return;
+                        }
+                        self.base.lagged = false;
+                    }
                     let over = base_measures.as_ref().map_or(0.0, |m| {
                         let (dphi, dload) = self.measure_change(m, &sol.st.u, sol.st.p);
                         (dphi / o.max_rotation_step).max(dload / o.max_load_step)
@@ -525,6 +659,7 @@ impl<'a> Continuation<'a> {
                 }
             }
         };
+        let pending_before = self.pending.len();
         let mut stop_here = None;
         let mut last_sigma = 0.0f64;
         for ev in found {
@@ -559,6 +694,16 @@ impl<'a> Continuation<'a> {
         self.ds = (ds * f).clamp(o.ds_min, o.ds_max);
         let convex = first_non_convex(self.disc, &sol.u).is_none();
         let curvature = curvature(&self.metric, &self.base.t, &sol.tangent, ds);
+        self.force_exact = false;
+        let pushed = self.pending.len() - pending_before;
+        if sol.lagged {
+            self.lag.lagged_points += 1;
+            self.held = pushed;
+            self.last_step = Some(start);
+        } else {
+            self.held = 0;
+            self.last_step = None;
+        }
         self.base = Base {
             u: sol.u,
             p: sol.p,
@@ -567,6 +712,7 @@ impl<'a> Continuation<'a> {
             index: sol.index,
             convex,
             curvature,
+            lagged: sol.lagged,
         };
     }
 
@@ -649,7 +795,9 @@ impl Iterator for Continuation<'_> {
                 }
                 return None;
             }
-            if let Some(mut pt) = self.pending.pop_front() {
+            // (The last step's points wait while its end is lagged, unless the run stopped.)
+            let ready = self.pending.len() > self.held || self.stop.is_some();
+            if let Some(mut pt) = ready.then(|| self.pending.pop_front()).flatten() {
                 pt.step = self.delivered;
                 self.delivered += 1;
                 return Some(pt);
@@ -737,27 +885,37 @@ pub(crate) fn bordered_tangent(
     Ok(t)
 }
 
+/// The residual at `(u, p)` and, if `tangent`, `K` (counted in `stats`).
+fn evaluate_with(
+    disc: &Discretisation,
+    u: &[f64],
+    p: f64,
+    tangent: bool,
+    stats: &mut Stats,
+) -> Result<(Vec<f64>, Option<BandMatrix>), EvalError> {
+    let ev = disc.evaluate(
+        u,
+        p,
+        Need {
+            residual: true,
+            tangent,
+        },
+    )?;
+    stats.residuals += 1;
+    stats.tangents += usize::from(tangent);
+    Ok((ev.residual, ev.tangent))
+}
+
 fn evaluate(
     disc: &Discretisation,
     u: &[f64],
     p: f64,
     stats: &mut Stats,
 ) -> Result<(Vec<f64>, BandMatrix), EvalError> {
-    let ev = disc.evaluate(
-        u,
-        p,
-        Need {
-            residual: true,
-            tangent: true,
-        },
-    )?;
-    stats.residuals += 1;
-    stats.tangents += 1;
+    let (r, k) = evaluate_with(disc, u, p, true, stats)?;
     // The tangent was requested, so it is present.
-    let k = ev
-        .tangent
-        .unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
-    Ok((ev.residual, k))
+    let k = k.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
+    Ok((r, k))
 }
 
 /// Relative size of a full Newton step (displacements against `||u||_inf`, the load against
@@ -772,7 +930,31 @@ fn evaluate(
 /// iterations per point (`1e-8`: 1.84); at 200 elements the same 1442 factorisations.
 const CONVERGED_STEP: f64 = 1e-9;
 
-/// The corrector from `base` with step `sigma` (see the module documentation).
+/// The tangent the corrector holds for its current iterate.
+enum IterateTangent {
+    /// Assembled at the iterate.
+    Assembled(BandMatrix),
+    /// The previous iterate's, with its factorisation (after a residual-only evaluation, see
+    /// [`ContinuationOptions::lagged_tangent_step`]).
+    Lagged(BandMatrix, Box<Factor>),
+}
+
+impl IterateTangent {
+    fn matrix(&self) -> &BandMatrix {
+        match self {
+            Self::Assembled(k) | Self::Lagged(k, _) => k,
+        }
+    }
+}
+
+/// The corrector from `base` with step `sigma` (see the module documentation). With
+/// `lag > 0`, after a full Newton step of at most `lag` of the state only the residual of the
+/// new iterate is assembled; if it has converged and the previous iterate's factorisation
+/// gives the base's index and no fold against the base, the point is returned with that
+/// factorisation, its tangent and index, marked `lagged`
+/// ([`ContinuationOptions::lagged_tangent_step`]); otherwise `K` is assembled and factored
+/// at the point as usual.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn correct(
     disc: &Discretisation,
     opts: &ContinuationOptions,
@@ -780,6 +962,7 @@ pub(crate) fn correct(
     base: &Base,
     sigma: f64,
     natural_sign: f64,
+    lag: f64,
     stats: &mut Stats,
 ) -> Result<Solved, StepFailure> {
     let natural = opts.method == Method::Natural;
@@ -817,7 +1000,8 @@ pub(crate) fn correct(
     if !disc.step_is_continuous(&base.u, &u) {
         return Err(StepFailure::Discontinuous);
     }
-    let (mut r, mut k) = evaluate(disc, &u, p, stats).map_err(StepFailure::LawLimit)?;
+    let (mut r, k0) = evaluate(disc, &u, p, stats).map_err(StepFailure::LawLimit)?;
+    let mut k = IterateTangent::Assembled(k0);
     let mut rn = norm_inf(&r);
     let mut history: Vec<f64> = vec![rn];
     let mut last_step = f64::INFINITY;
@@ -826,18 +1010,55 @@ pub(crate) fn correct(
         // attainable accuracy of a backward-stable solve (`~ 45 eps ||K||_max ||u||_inf`; the
         // membrane stiffness `EA / h` of slender members puts this above `rtol * force_scale`
         // at `L/H >~ 1e3`), stagnation (less than a factor 4 gained in the last iteration).
+        // A lagged `K` only scales round-off here.
         let tol = opts.rtol.max(disc.attainable_rtol()) * disc.force_scale(p);
         let n_h = history.len();
+        let kr = k.matrix();
         let stagnated =
-            n_h >= 3 && rn <= 1e-14 * k.max_abs() * norm_inf(&u) && rn > 0.25 * history[n_h - 2];
+            n_h >= 3 && rn <= 1e-14 * kr.max_abs() * norm_inf(&u) && rn > 0.25 * history[n_h - 2];
         // After a full step of at most `CONVERGED_STEP` of the state: converged only where
         // Newton's criterion (`|R_i| <= tol + 64 eps (|K||u|)_i` for every entry) holds; it was
         // `rn <= 1e3 tol`.
         let floor = stagnated
-            || (last_step <= CONVERGED_STEP && criterion(&r, Some(&k), &u, tol, true).holds());
-        let factor = Factor::new(&k).map_err(StepFailure::Singular)?;
-        stats.factorisations += 1;
-        if rn <= tol || floor {
+            || (last_step <= CONVERGED_STEP && criterion(&r, Some(kr), &u, tol, true).holds());
+        let done = rn <= tol || floor;
+        let (kc, factor) = match k {
+            IterateTangent::Lagged(kl, factor) => {
+                if done {
+                    let tangent = bordered_tangent(disc, metric, &factor, &u, &base.t)?;
+                    let index = disc.stability_index(&factor);
+                    let fold = events::base_slope(metric.wp, base, p) * tangent.p < 0.0;
+                    if index == base.index && !fold {
+                        return Ok(Solved {
+                            st: State {
+                                u,
+                                p,
+                                residual: rn,
+                                iterations: it,
+                                tangent,
+                                index,
+                                lagged: true,
+                            },
+                            k: kl,
+                            factor: *factor,
+                        });
+                    }
+                }
+                // The tangent at `u` after all (not converged, or the lagged one shows an
+                // event).
+                let (rr, kk) = evaluate(disc, &u, p, stats).map_err(StepFailure::LawLimit)?;
+                r = rr;
+                let factor = Factor::new(&kk).map_err(StepFailure::Singular)?;
+                stats.factorisations += 1;
+                (kk, factor)
+            }
+            IterateTangent::Assembled(kk) => {
+                let factor = Factor::new(&kk).map_err(StepFailure::Singular)?;
+                stats.factorisations += 1;
+                (kk, factor)
+            }
+        };
+        if done {
             let tangent = bordered_tangent(disc, metric, &factor, &u, &base.t)?;
             let index = disc.stability_index(&factor);
             return Ok(Solved {
@@ -848,8 +1069,9 @@ pub(crate) fn correct(
                     iterations: it,
                     tangent,
                     index,
+                    lagged: false,
                 },
-                k,
+                k: kc,
                 factor,
             });
         }
@@ -882,6 +1104,16 @@ pub(crate) fn correct(
             }
             (a.iter().zip(&b).map(|(x, y)| x - dp * y).collect(), dp)
         };
+        // The full step relative to the state: the displacements' against `||u||_inf`, the
+        // load's against `|p|` (a slender column's load is ~1e-8 of `||u||`).
+        let full_step = {
+            let next_norm = u
+                .iter()
+                .zip(&du)
+                .fold(0.0f64, |m, (x, d)| m.max((x + d).abs()));
+            (norm_inf(&du) / next_norm.max(1e-300)).max(dp.abs() / (p + dp).abs().max(1e-300))
+        };
+        let residual_only = full_step <= lag;
         // Damping only to stay inside the law's domain / keep tangents continuous.
         let mut alpha = 1.0;
         let mut last_err = None;
@@ -895,7 +1127,8 @@ pub(crate) fn correct(
                 stats.backtracks += 1;
                 continue;
             }
-            match evaluate(disc, &tu, tp, stats) {
+            let trial = evaluate_with(disc, &tu, tp, !(residual_only && alpha == 1.0), stats);
+            match trial {
                 Ok((rr, kk)) => {
                     accepted = Some((tu, tp, rr, kk));
                     break;
@@ -909,17 +1142,18 @@ pub(crate) fn correct(
         }
         match accepted {
             Some((tu, tp, rr, kk)) => {
-                // Relative to the state: the displacements' step against `||u||_inf`, the
-                // load's against `|p|` (a slender column's load is ~1e-8 of `||u||`).
                 last_step = if alpha == 1.0 {
-                    (norm_inf(&du) / norm_inf(&tu).max(1e-300)).max(dp.abs() / tp.abs().max(1e-300))
+                    full_step
                 } else {
                     f64::INFINITY
+                };
+                k = match kk {
+                    Some(kk) => IterateTangent::Assembled(kk),
+                    None => IterateTangent::Lagged(kc, Box::new(factor)),
                 };
                 u = tu;
                 p = tp;
                 r = rr;
-                k = kk;
                 rn = norm_inf(&r);
                 history.push(rn);
             }
@@ -935,4 +1169,79 @@ pub(crate) fn correct(
         iterations: opts.max_corrector_iterations,
         residual: rn,
     })
+}
+
+#[cfg(test)]
+mod lag_tests {
+    use super::*;
+    use softbeam_incremental::{ColumnSupports, Resolution, Scene};
+    use softbeam_model::LawKind;
+
+    /// A stability change hidden in a lagged point's window (simulated: the step over the
+    /// pinned column's first critical load, computed exactly, then stripped of its branch
+    /// point and given the old index, as a lagged end whose iterate lay before the crossing
+    /// would have) is found when the next step shows the change: the point is verified, its
+    /// step undone and computed again with exact tangents, and the run delivers the branch
+    /// point of the exact run, bit for bit, once, with every point in order.
+    #[test]
+    fn an_event_hidden_in_a_lag_window_is_found_by_undoing_its_step() {
+        let d = Discretisation::new(&Scene::column(
+            LawKind::Timoshenko,
+            10.0,
+            ColumnSupports::Pinned,
+            Resolution {
+                elements: 16,
+                order: 2,
+            },
+        ))
+        .unwrap();
+        let p_max = 0.05;
+        let opts = ContinuationOptions {
+            lagged_tangent_step: 0.0,
+            max_points: 100,
+            p_max,
+            ..Default::default()
+        };
+        let u0 = vec![0.0; d.ndof()];
+        let exact = Continuation::new(&d, &u0, 0.0, opts.clone()).unwrap().run();
+        let is_bp = |p: &BranchPoint| {
+            matches!(
+                p.special.as_ref().map(|s| &s.kind),
+                Some(SpecialKind::BranchPoint)
+            )
+        };
+        let k = exact.points.iter().position(is_bp).expect("a branch point");
+        assert_eq!(exact.points.iter().filter(|p| is_bp(p)).count(), 1);
+        let before = exact.points[k - 1].stability_index;
+        // The same run, stopped at the point before the branch point.
+        let mut c = Continuation::new(&d, &u0, 0.0, opts).unwrap();
+        let mut got: Vec<BranchPoint> = (0..k).map(|_| c.next().unwrap()).collect();
+        assert!(c.pending.is_empty());
+        let start = StepStart {
+            base: c.base.clone(),
+            ds: c.ds,
+            specials: c.specials.len(),
+        };
+        c.advance();
+        // Its step: the branch point, then the end; now hide the branch point.
+        assert_eq!(c.pending.len(), 2);
+        assert!(is_bp(&c.pending[0]));
+        c.pending.pop_front();
+        c.specials.truncate(start.specials);
+        c.pending[0].stability_index = before;
+        c.base.index = before;
+        c.base.lagged = true;
+        c.last_step = Some(start);
+        c.held = 1;
+        got.extend(c.by_ref());
+        assert_eq!(c.lag.rollbacks, 1);
+        assert_eq!(c.lag.verified, 1);
+        assert_eq!(got.len(), exact.points.len());
+        for (g, e) in got.iter().zip(&exact.points) {
+            assert_eq!(g.step, e.step);
+            assert_eq!((g.p, g.s), (e.p, e.s), "point {}", g.step);
+            assert_eq!(g.stability_index, e.stability_index, "point {}", g.step);
+            assert_eq!(is_bp(g), is_bp(e), "point {}", g.step);
+        }
+    }
 }
