@@ -190,26 +190,53 @@ impl BandMatrix {
     /// factor is bit-for-bit the one of the plain column loop. Both orders apply the updates
     /// of each entry in increasing `j`; the two factors differ by round-off.
     pub fn ldlt(&self) -> Result<BandLdlt, BandError> {
-        dispatch(LdltOp(self))
+        self.ldlt_reusing(None)
+    }
+
+    /// [`Self::ldlt`] with the factor written into `storage` (the storage of an earlier
+    /// factor of the same size, [`BandLdlt::into_storage`], or any vector: its contents are
+    /// overwritten, it grows if short): the same factor bit for bit, without allocating the
+    /// `n (kd + 1)` numbers (and, for large `n`, without the page faults of fresh memory).
+    pub fn ldlt_reusing(&self, storage: Option<Vec<f64>>) -> Result<BandLdlt, BandError> {
+        dispatch(LdltOp(self, storage))
+    }
+
+    /// An `n x n` zero matrix with `kd` sub-diagonals in `spare`'s storage when `spare` has
+    /// that shape (zeroed), else newly allocated: [`Self::zeros`] without the allocation.
+    pub fn zeros_reusing(n: usize, kd: usize, spare: Option<BandMatrix>) -> Self {
+        let kd_eff = kd.min(n.saturating_sub(1));
+        match spare {
+            Some(mut m) if m.n == n && m.kd == kd_eff => {
+                m.data.fill(0.0);
+                m
+            }
+            _ => Self::zeros(n, kd),
+        }
     }
 
     /// [`Self::ldlt`] with the multiply-add `M` (inlined into [`dispatch`]'s instruction-set
     /// context).
     #[inline(always)]
-    fn ldlt_with<M: Madd>(&self) -> Result<BandLdlt, BandError> {
+    fn ldlt_with<M: Madd>(&self, mut storage: Option<Vec<f64>>) -> Result<BandLdlt, BandError> {
         let n = self.n;
         let kd = self.kd;
         let mut max_ratio = 0.0f64;
+        let st = &mut storage;
         let fixed = match kd {
-            5 => factor_fixed::<5, 10, M>(&self.data, n, &mut max_ratio)?,
-            7 => factor_fixed::<7, 14, M>(&self.data, n, &mut max_ratio)?,
-            8 => factor_fixed::<8, 16, M>(&self.data, n, &mut max_ratio)?,
-            11 => factor_fixed::<11, 22, M>(&self.data, n, &mut max_ratio)?,
-            14 => factor_fixed::<14, 28, M>(&self.data, n, &mut max_ratio)?,
+            5 => factor_fixed::<5, 10, M>(&self.data, n, &mut max_ratio, st)?,
+            7 => factor_fixed::<7, 14, M>(&self.data, n, &mut max_ratio, st)?,
+            8 => factor_fixed::<8, 16, M>(&self.data, n, &mut max_ratio, st)?,
+            11 => factor_fixed::<11, 22, M>(&self.data, n, &mut max_ratio, st)?,
+            14 => factor_fixed::<14, 28, M>(&self.data, n, &mut max_ratio, st)?,
             _ => None,
         };
-        let (mut l, colmax, done) =
-            fixed.unwrap_or_else(|| (self.data.clone(), self.row_col_max_abs(), 0));
+        let (mut l, colmax, done) = fixed.unwrap_or_else(|| {
+            (
+                copy_into(&mut storage, &self.data),
+                self.row_col_max_abs(),
+                0,
+            )
+        });
         for j in done..n {
             factor_column::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio)?;
         }
@@ -321,13 +348,13 @@ fn dispatch<Op: KernelOp>(op: Op) -> Op::Output {
     op.run::<Separate>()
 }
 
-struct LdltOp<'a>(&'a BandMatrix);
+struct LdltOp<'a>(&'a BandMatrix, Option<Vec<f64>>);
 
 impl KernelOp for LdltOp<'_> {
     type Output = Result<BandLdlt, BandError>;
     #[inline(always)]
     fn run<M: Madd>(self) -> Self::Output {
-        self.0.ldlt_with::<M>()
+        self.0.ldlt_with::<M>(self.1)
     }
 }
 
@@ -341,6 +368,19 @@ impl<const R: usize> KernelOp for SolveOp<'_, R> {
     #[inline(always)]
     fn run<M: Madd>(self) {
         self.f.solve_with::<R, M>(self.x)
+    }
+}
+
+/// `src` copied into `storage`'s vector (taken; overwritten, grown if short) or a new one.
+#[inline(always)]
+fn copy_into(storage: &mut Option<Vec<f64>>, src: &[f64]) -> Vec<f64> {
+    match storage.take() {
+        Some(mut v) => {
+            v.clear();
+            v.extend_from_slice(src);
+            v
+        }
+        None => src.to_vec(),
     }
 }
 
@@ -412,6 +452,7 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
     src: &[f64],
     n: usize,
     max_ratio: &mut f64,
+    storage: &mut Option<Vec<f64>>,
 ) -> Result<Option<(Vec<f64>, Vec<f64>, usize)>, BandError> {
     let w = KD + 1;
     const { assert!(P >= 2 * KD - 1) };
@@ -419,7 +460,7 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
         return Ok(None);
     }
     let cols = n - KD - 1;
-    let mut l = src.to_vec();
+    let mut l = copy_into(storage, src);
     // Row/column maxima, padded by w so every column's window is whole.
     let mut m = vec![0.0f64; n + w];
     for k in 0..=KD {
@@ -510,6 +551,11 @@ impl BandLdlt {
     /// Matrix size.
     pub fn n(&self) -> usize {
         self.n
+    }
+
+    /// The factor's storage, for [`BandMatrix::ldlt_reusing`].
+    pub fn into_storage(self) -> Vec<f64> {
+        self.l
     }
 
     /// The pivots `D`.
@@ -891,7 +937,7 @@ mod tests {
                 for dominant in [true, false] {
                     let k = random_band(n, kd, dominant, 0.5, &mut rng);
                     let (l_ref, g_ref) = reference_ldlt(&k);
-                    let Ok(f) = k.ldlt_with::<Separate>() else {
+                    let Ok(f) = k.ldlt_with::<Separate>(None) else {
                         assert!(l_ref
                             .iter()
                             .step_by(k.kd() + 1)
@@ -937,8 +983,8 @@ mod tests {
                     let kdk = k.kd();
                     for (name, f) in [
                         ("dispatched", k.ldlt()),
-                        ("portable", k.ldlt_with::<Separate>()),
-                        ("fused", k.ldlt_with::<Fused>()),
+                        ("portable", k.ldlt_with::<Separate>(None)),
+                        ("fused", k.ldlt_with::<Fused>(None)),
                     ] {
                         let f = f.unwrap_or_else(|e| panic!("{name} kd {kd} n {n}: {e}"));
                         let g = f.pivot_growth().max(1.0);
@@ -993,7 +1039,7 @@ mod tests {
                         continue;
                     }
                     let neg = evals.iter().filter(|&&e| e < 0.0).count();
-                    for f in [k.ldlt().unwrap(), k.ldlt_with::<Separate>().unwrap()] {
+                    for f in [k.ldlt().unwrap(), k.ldlt_with::<Separate>(None).unwrap()] {
                         assert!(f.pivot_growth() > 1e5, "growth {:e}", f.pivot_growth());
                         assert_eq!(f.inertia(), (neg, 0, n - neg), "kd {kd} n {n} {delta:e}");
                     }
@@ -1078,7 +1124,7 @@ mod tests {
                     let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
                     let x = f.solve(&b);
                     let mut xp: Vec<[f64; 1]> = b.iter().map(|v| [*v]).collect();
-                    k.ldlt_with::<Separate>()
+                    k.ldlt_with::<Separate>(None)
                         .unwrap()
                         .solve_with::<1, Separate>(&mut xp);
                     for (xs, xq) in x.iter().zip(&xp) {
@@ -1122,6 +1168,31 @@ mod tests {
             let (y, z) = k.mul_vec_and_abs(&x);
             assert_eq!(y, k.mul_vec(&x));
             assert_eq!(z, k.abs_mul_vec(&x));
+        }
+    }
+
+    /// A factor written into reused storage (longer, shorter, or holding another factor) is
+    /// bit for bit the fresh one; a reused band is zeroed.
+    #[test]
+    fn reused_storage_gives_the_same_factor_and_a_zero_band() {
+        let mut rng = Rng(11);
+        for (n, kd) in [(3, 2), (40, 8), (57, 5), (33, 6)] {
+            let k = random_band(n, kd, true, 0.5, &mut rng);
+            let fresh = k.ldlt().unwrap();
+            let w = k.kd() + 1;
+            for storage in [
+                vec![7.0; 3],
+                vec![-1.0; n * w + 17],
+                fresh.clone().into_storage(),
+            ] {
+                let f = k.ldlt_reusing(Some(storage)).unwrap();
+                assert_eq!(f.pivots(), fresh.pivots(), "n {n}, kd {kd}");
+                assert_eq!(f.l[..n * w], fresh.l[..n * w]);
+            }
+            let z = BandMatrix::zeros_reusing(n, kd, Some(k.clone()));
+            assert_eq!(z.data, BandMatrix::zeros(n, kd).data);
+            let other = BandMatrix::zeros_reusing(n + 1, kd, Some(k));
+            assert_eq!(other.n(), n + 1);
         }
     }
 

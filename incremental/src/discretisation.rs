@@ -680,7 +680,21 @@ impl BeamDiscretisation {
 
     /// Energy, residual and tangent of the law's internal energy plus the loads.
     pub fn evaluate(&self, u: &[f64], p: f64, need: Need) -> Result<Evaluation, EvalError> {
-        let mut k = need.tangent.then(|| BandMatrix::zeros(self.ndof, self.kd));
+        self.evaluate_reusing(u, p, need, None)
+    }
+
+    /// [`Self::evaluate`] with the tangent assembled into `spare`'s storage where it has the
+    /// band's shape ([`DiscreteProblem::evaluate_reusing`]).
+    pub fn evaluate_reusing(
+        &self,
+        u: &[f64],
+        p: f64,
+        need: Need,
+        spare: Option<BandMatrix>,
+    ) -> Result<Evaluation, EvalError> {
+        let mut k = need
+            .tangent
+            .then(|| BandMatrix::zeros_reusing(self.ndof, self.kd, spare));
         let (mut energy, mut r) = self.assemble(self.law, u, p, need, k.as_mut())?;
         // Loads: W = (f_fixed + p f_ref) . u  +  nonlinear end couples (Hermite).
         for (set, scale) in [(&self.fixed, 1.0), (&self.scaled, p)] {
@@ -1074,6 +1088,15 @@ impl DiscreteProblem for BeamDiscretisation {
     }
     fn evaluate(&self, u: &[f64], p: f64, need: Need) -> Result<Evaluation, EvalError> {
         BeamDiscretisation::evaluate(self, u, p, need)
+    }
+    fn evaluate_reusing(
+        &self,
+        u: &[f64],
+        p: f64,
+        need: Need,
+        spare: Option<BandMatrix>,
+    ) -> Result<Evaluation, EvalError> {
+        BeamDiscretisation::evaluate_reusing(self, u, p, need, spare)
     }
     fn load_derivative(&self, u: &[f64]) -> Vec<f64> {
         BeamDiscretisation::load_derivative(self, u)

@@ -160,8 +160,15 @@ impl Factor {
     /// kept and every solve is checked (see [`Self::solve`]), the LU built only if a check
     /// fails. Cost: `O(n kd^2)`; the kept copy `O(n kd)`.
     pub fn new(k: &BandMatrix) -> Result<Self, SingularTangent> {
+        Self::new_reusing(k, None)
+    }
+
+    /// [`Self::new`] with the `LDL^T` factor written into `storage` (from
+    /// [`Self::into_storage`] of an earlier factorisation of the same size; see
+    /// [`BandMatrix::ldlt_reusing`]): the same factorisation, without its allocation.
+    pub fn new_reusing(k: &BandMatrix, storage: Option<Vec<f64>>) -> Result<Self, SingularTangent> {
         let n = k.n();
-        let ldlt = k.ldlt().ok();
+        let ldlt = k.ldlt_reusing(storage).ok();
         let need_check = match &ldlt {
             None => true,
             Some(f) => f.pivot_growth().is_nan() || f.pivot_growth() >= PIVOT_GROWTH_LIMIT,
@@ -175,6 +182,11 @@ impl Factor {
             c.lu()?;
         }
         Ok(Self { ldlt, checked, n })
+    }
+
+    /// The `LDL^T` factor's storage (none if it broke down), for [`Self::new_reusing`].
+    pub fn into_storage(self) -> Option<Vec<f64>> {
+        self.ldlt.map(BandLdlt::into_storage)
     }
 
     /// Number of negative eigenvalues of the tangent (its stability index), when the `LDL^T`

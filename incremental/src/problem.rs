@@ -16,6 +16,7 @@
 //! Units as in the rest of the crate: positions `X / L`, displacements `/ L`, energies
 //! `/ (mu B H L)`, forces `/ (mu B H)`.
 
+use crate::band::BandMatrix;
 use crate::discretisation::{BeamDiscretisation, EvalError, Evaluation, Need};
 use crate::linsolve::Factor;
 use crate::scene::{Scene, SceneError};
@@ -66,6 +67,22 @@ pub trait DiscreteProblem: Send + Sync + Debug {
 
     /// Energy, residual and tangent at `(u, p)`.
     fn evaluate(&self, u: &[f64], p: f64, need: Need) -> Result<Evaluation, EvalError>;
+
+    /// [`DiscreteProblem::evaluate`], assembling the tangent (when `need.tangent`) into
+    /// `spare`'s storage where it is a band of this problem's shape (zeroed first): a caller
+    /// that evaluates again and again (the continuation's corrector) hands back a tangent it
+    /// no longer needs and saves the allocation and, for large problems, the page faults of
+    /// fresh memory. The same result as `evaluate`'s; by default `evaluate` itself.
+    fn evaluate_reusing(
+        &self,
+        u: &[f64],
+        p: f64,
+        need: Need,
+        spare: Option<BandMatrix>,
+    ) -> Result<Evaluation, EvalError> {
+        let _ = spare;
+        self.evaluate(u, p, need)
+    }
 
     /// `dR/dp` at `u` (minus the derivative of the load potential).
     fn load_derivative(&self, u: &[f64]) -> Vec<f64>;

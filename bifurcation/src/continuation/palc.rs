@@ -885,21 +885,24 @@ pub(crate) fn bordered_tangent(
     Ok(t)
 }
 
-/// The residual at `(u, p)` and, if `tangent`, `K` (counted in `stats`).
+/// The residual at `(u, p)` and, if `tangent`, `K`, assembled into `spare`'s storage where it
+/// fits (counted in `stats`).
 fn evaluate_with(
     disc: &Discretisation,
     u: &[f64],
     p: f64,
     tangent: bool,
+    spare: Option<BandMatrix>,
     stats: &mut Stats,
 ) -> Result<(Vec<f64>, Option<BandMatrix>), EvalError> {
-    let ev = disc.evaluate(
+    let ev = disc.evaluate_reusing(
         u,
         p,
         Need {
             residual: true,
             tangent,
         },
+        spare,
     )?;
     stats.residuals += 1;
     stats.tangents += usize::from(tangent);
@@ -912,7 +915,7 @@ fn evaluate(
     p: f64,
     stats: &mut Stats,
 ) -> Result<(Vec<f64>, BandMatrix), EvalError> {
-    let (r, k) = evaluate_with(disc, u, p, true, stats)?;
+    let (r, k) = evaluate_with(disc, u, p, true, None, stats)?;
     // The tangent was requested, so it is present.
     let k = k.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
     Ok((r, k))
@@ -1002,6 +1005,9 @@ pub(crate) fn correct(
     }
     let (mut r, k0) = evaluate(disc, &u, p, stats).map_err(StepFailure::LawLimit)?;
     let mut k = IterateTangent::Assembled(k0);
+    // Storage of a factor no longer needed, for the next factorisation (no allocation, and no
+    // page faults of fresh memory at large `n`; the same for `K` below).
+    let mut spare_l: Option<Vec<f64>> = None;
     let mut rn = norm_inf(&r);
     let mut history: Vec<f64> = vec![rn];
     let mut last_step = f64::INFINITY;
@@ -1045,15 +1051,20 @@ pub(crate) fn correct(
                     }
                 }
                 // The tangent at `u` after all (not converged, or the lagged one shows an
-                // event).
-                let (rr, kk) = evaluate(disc, &u, p, stats).map_err(StepFailure::LawLimit)?;
+                // event), in the lagged one's storage.
+                spare_l = factor.into_storage();
+                let (rr, kk) = evaluate_with(disc, &u, p, true, Some(kl), stats)
+                    .map_err(StepFailure::LawLimit)?;
+                let kk = kk.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
                 r = rr;
-                let factor = Factor::new(&kk).map_err(StepFailure::Singular)?;
+                let factor =
+                    Factor::new_reusing(&kk, spare_l.take()).map_err(StepFailure::Singular)?;
                 stats.factorisations += 1;
                 (kk, factor)
             }
             IterateTangent::Assembled(kk) => {
-                let factor = Factor::new(&kk).map_err(StepFailure::Singular)?;
+                let factor =
+                    Factor::new_reusing(&kk, spare_l.take()).map_err(StepFailure::Singular)?;
                 stats.factorisations += 1;
                 (kk, factor)
             }
@@ -1114,6 +1125,10 @@ pub(crate) fn correct(
             (norm_inf(&du) / next_norm.max(1e-300)).max(dp.abs() / (p + dp).abs().max(1e-300))
         };
         let residual_only = full_step <= lag;
+        // `K` and its factor are kept past this point only for a lagged point (the full,
+        // residual-only trial); otherwise their storage serves the next evaluation.
+        let mut keep = Some((kc, factor));
+        let mut spare_k: Option<BandMatrix> = None;
         // Damping only to stay inside the law's domain / keep tangents continuous.
         let mut alpha = 1.0;
         let mut last_err = None;
@@ -1127,7 +1142,15 @@ pub(crate) fn correct(
                 stats.backtracks += 1;
                 continue;
             }
-            let trial = evaluate_with(disc, &tu, tp, !(residual_only && alpha == 1.0), stats);
+            let with_tangent = !(residual_only && alpha == 1.0);
+            if with_tangent {
+                if let Some((kc, factor)) = keep.take() {
+                    spare_k = Some(kc);
+                    spare_l = factor.into_storage();
+                }
+            }
+            let spare = if with_tangent { spare_k.take() } else { None };
+            let trial = evaluate_with(disc, &tu, tp, with_tangent, spare, stats);
             match trial {
                 Ok((rr, kk)) => {
                     accepted = Some((tu, tp, rr, kk));
@@ -1147,9 +1170,15 @@ pub(crate) fn correct(
                 } else {
                     f64::INFINITY
                 };
-                k = match kk {
-                    Some(kk) => IterateTangent::Assembled(kk),
-                    None => IterateTangent::Lagged(kc, Box::new(factor)),
+                k = match (kk, keep) {
+                    (Some(kk), _) => IterateTangent::Assembled(kk),
+                    (None, Some((kc, factor))) => IterateTangent::Lagged(kc, Box::new(factor)),
+                    // (A residual-only trial is the first one, before `keep` is released.)
+                    (None, None) => {
+                        let (_, kk) =
+                            evaluate(disc, &tu, tp, stats).map_err(StepFailure::LawLimit)?;
+                        IterateTangent::Assembled(kk)
+                    }
                 };
                 u = tu;
                 p = tp;
