@@ -12,8 +12,9 @@
 //! Accuracy: within 1 ulp of the library's values over `|x| < 64` (test: `trig::tests`,
 //! against `f64::sin_cos` on 2e5 random arguments and the doubles next to every multiple of
 //! `pi/2` in that range). Cost: one rounding, three fused
-//! multiplications and subtractions for the reduction, two degree-6 polynomials in `r^2` (about 35 instructions,
-//! against about 150 for the library call measured by callgrind).
+//! multiplications and subtractions for the reduction, two degree-6 polynomials in `r^2` by
+//! Estrin's scheme, no branch (about 40 instructions, against about 150 for the library call
+//! measured by callgrind).
 
 /// `pi/2` in three parts of 33 significant bits each (fdlibm `pio2_1`, `pio2_2`, `pio2_3`).
 const PIO2_1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000); // 1.57079632673412561417e0
@@ -51,28 +52,41 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= REDUCE_MAX {
         return x.sin_cos();
     }
-    // Round to nearest by the shifter 1.5 * 2^52 (no library call on baseline x86-64, where
-    // `f64::round` is one); the low bits of `shifted` hold k (two's complement mod 2^52).
-    let shifted = x * TWO_OVER_PI + SHIFTER;
-    let k = shifted - SHIFTER;
-    // `k PIO2_1..3` are exact, and so are the first two subtractions (Sterbenz); the last
-    // two round (next to a multiple of `pi/2` the tail term still counts: `k 8.5e-32` against
-    // `|r| >= 2.4e-15` at `x = 20 pi`).
-    let r = (((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3) - k * PIO2_3T;
+    // `|x| <= pi/4` (the usual section rotation) needs no reduction: k = 0.
+    let (r, q) = if x.abs() <= std::f64::consts::FRAC_PI_4 {
+        (x, 0u64)
+    } else {
+        // Round to nearest by the shifter 1.5 * 2^52 (no library call on baseline x86-64,
+        // where `f64::round` is one); the low bits of `shifted` hold k (two's complement
+        // mod 2^52).
+        let shifted = x * TWO_OVER_PI + SHIFTER;
+        let k = shifted - SHIFTER;
+        // `k PIO2_1..3` are exact, and so are the first two subtractions (Sterbenz); the
+        // last two round (next to a multiple of `pi/2` the tail term still counts:
+        // `k 8.5e-32` against `|r| >= 2.4e-15` at `x = 20 pi`).
+        let r = (((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3) - k * PIO2_3T;
+        (r, shifted.to_bits())
+    };
     let z = r * r;
-    let ps = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    let z2 = z * z;
+    // The kernels' polynomials by Estrin's scheme (pairs, then pairs of pairs: three
+    // multiplications deep instead of Horner's six, same coefficients).
+    let ps = (S2 + z * S3) + z2 * ((S4 + z * S5) + z2 * S6);
     let s = r + r * z * (S1 + z * ps);
-    let pc = C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))));
+    let pc = (C1 + z * C2) + z2 * ((C3 + z * C4) + z2 * (C5 + z * C6));
     // fdlibm's split of 1 - z/2 (exact head w, its rounding error added back).
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    let c = w + (((1.0 - w) - hz) + z * z * pc);
-    match shifted.to_bits() & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    let c = w + (((1.0 - w) - hz) + z2 * pc);
+    // The quadrant without branches: odd quadrants swap sin and cos; sin changes sign in
+    // quadrants 2, 3, cos in 1, 2 (bit 1 of `q` and of `q + 1`, moved to the sign bit).
+    let (a, b) = if q & 1 == 0 { (s, c) } else { (c, s) };
+    let sign_s = (q & 2) << 62;
+    let sign_c = (q.wrapping_add(1) & 2) << 62;
+    (
+        f64::from_bits(a.to_bits() ^ sign_s),
+        f64::from_bits(b.to_bits() ^ sign_c),
+    )
 }
 
 #[cfg(test)]
