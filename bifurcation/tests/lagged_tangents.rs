@@ -33,7 +33,9 @@ fn specials(br: &Branch) -> Vec<Special> {
 /// Tolerance on the loads, `2e-8 p_scale`: each run localises its special points to
 /// `localisation_tol = 1e-9` of the bracketing step in arclength (steps here are at most 1, and
 /// `|dp/ds| <= p_ref`), and its points are Newton solutions to `rtol = 1e-10`; the runs step
-/// differently, so the two errors do not cancel. Measured: at most 3e-10 (see the output).
+/// differently, so the two errors do not cancel. Measured: at most 1.6e-10 with the default
+/// lag, 1.8e-9 with the aggressive one (the slender elastica's branch point, where the
+/// bending eigenvalue's slope is ~1e-6 of the membrane scale; see the output).
 fn compare_lags(tag: &str, p_scale: f64, run: impl Fn(f64) -> Branch) -> [Branch; 3] {
     let exact = run(0.0);
     let default = run(ContinuationOptions::default().lagged_tangent_step);

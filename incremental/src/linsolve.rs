@@ -206,6 +206,25 @@ impl Factor {
         self.checked.as_ref().is_some_and(|c| c.lu.get().is_some())
     }
 
+    /// `K x = a` and `K y = b` together: with a trusted `LDL^T` in one pass over the factor
+    /// ([`BandLdlt::solve2_in_place`]: the two dependency chains overlap, for about the time
+    /// of one solve), bit for bit the results of two [`Self::solve`] calls; otherwise those
+    /// two calls.
+    pub fn solve2(&self, a: &[f64], b: &[f64]) -> Result<(Vec<f64>, Vec<f64>), SingularTangent> {
+        if let (Some(f), None) = (&self.ldlt, &self.checked) {
+            let (mut x, mut y) = (a.to_vec(), b.to_vec());
+            f.solve2_in_place(&mut x, &mut y);
+            if x.iter().chain(&y).all(|v| v.is_finite()) {
+                return Ok((x, y));
+            }
+            return Err(SingularTangent {
+                n: self.n,
+                reason: "solution not finite".into(),
+            });
+        }
+        Ok((self.solve(a)?, self.solve(b)?))
+    }
+
     /// Solves `K x = b`; fails when the result is not finite (singular matrix).
     ///
     /// With a trusted `LDL^T`: its two triangular solves, `O(n kd)`. Otherwise the `LDL^T`
@@ -281,6 +300,29 @@ mod tests {
     /// pattern) gives exactly faer's fresh `sp_lu` solution, and that solution solves the
     /// system: residual `<= 1e-13 max (|K| |x|)` (pivoted LU backward error `~ n eps` times
     /// a small growth factor, here `n <= 40`).
+    /// The paired solve is bit for bit two single solves, on a trusted factor and on a
+    /// checked one (large pivot growth).
+    #[test]
+    fn paired_solves_equal_two_single_solves() {
+        for (n, kd, delta) in [(40, 8, 1.0), (25, 3, 1e-12)] {
+            let mut k = BandMatrix::zeros(n, kd);
+            for i in 0..n {
+                k.add(i, i, 4.0 + (i as f64 * 0.3).sin());
+                for d in 1..=kd.min(n - 1 - i) {
+                    k.add(i + d, i, 0.3 / d as f64);
+                }
+            }
+            // A tiny leading pivot makes the factor's growth large (a checked factor).
+            k.add(0, 0, delta - k.get(0, 0));
+            let f = Factor::new(&k).unwrap();
+            let a: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.11).cos() - 0.5).collect();
+            let (x, y) = f.solve2(&a, &b).unwrap();
+            assert_eq!(x, f.solve(&a).unwrap());
+            assert_eq!(y, f.solve(&b).unwrap());
+        }
+    }
+
     #[test]
     fn lu_fallback_with_cached_symbolic_matches_fresh_lu() {
         for (n, kd, c) in [

@@ -1097,12 +1097,12 @@ pub(crate) fn correct(
         }
         stats.iterations += 1;
         let neg: Vec<f64> = r.iter().map(|v| -v).collect();
-        let a = factor.solve(&neg).map_err(StepFailure::Singular)?;
         let (du, dp) = if natural {
-            (a, 0.0)
+            (factor.solve(&neg).map_err(StepFailure::Singular)?, 0.0)
         } else {
+            // `K a = -R` and `K b = R_p` in one pass over the factor.
             let rp = disc.load_derivative(&u);
-            let b = factor.solve(&rp).map_err(StepFailure::Singular)?;
+            let (a, b) = factor.solve2(&neg, &rp).map_err(StepFailure::Singular)?;
             let du_a: Vec<f64> = u.iter().zip(&base.u).map(|(x, y)| x - y).collect();
             let nres = metric.inner(&base.t.u, base.t.p, &du_a, p - base.p) - sigma;
             let denom = metric.wp * base.t.p - metric.wu * dot(&base.t.u, &b);
