@@ -409,3 +409,50 @@ fn second_variation_equals_the_tangent_quadratic_form() {
         );
     }
 }
+
+/// The evaluation's convexity flag (the law's test on the tangent the assembly evaluates at
+/// every Gauss point) decides as the law's own test at the strains of the state, for the
+/// finite-strain laws on states from nearly straight to past their moment capacity (wavy
+/// states of growing amplitude; both outcomes occur), with and without the tangent.
+#[test]
+fn evaluation_convexity_flag_matches_the_gauss_point_test() {
+    let (mut yes, mut no) = (0, 0);
+    for law in [
+        LawKind::Timoshenko,
+        LawKind::EulerBernoulli,
+        LawKind::TimoshenkoExact,
+        LawKind::Linear,
+    ] {
+        for order in [1, 2, 4] {
+            let sc = scene(law, Support::Clamped, Support::Free, vec![], 6, order);
+            let d = Discretisation::new(&sc).unwrap();
+            let model = law.law();
+            for step in 0..40 {
+                let u = wavy(d.ndof(), 0.01 * step as f64);
+                let Ok(expected) = d.strains(&u).iter().try_fold(true, |all, (_, e)| {
+                    model.check(e).map(|_| all && model.is_convex(e))
+                }) else {
+                    continue;
+                };
+                for tangent in [false, true] {
+                    let need = Need {
+                        residual: true,
+                        tangent,
+                    };
+                    let ev = d.evaluate(&u, 0.0, need).unwrap();
+                    assert_eq!(
+                        ev.convex,
+                        Some(expected),
+                        "{law}, order {order}, step {step}"
+                    );
+                }
+                if expected {
+                    yes += 1;
+                } else {
+                    no += 1;
+                }
+            }
+        }
+    }
+    assert!(yes > 20 && no > 20, "{yes} convex states, {no} not");
+}

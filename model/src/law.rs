@@ -49,15 +49,7 @@ pub trait SectionLaw: std::fmt::Debug + Send + Sync {
     /// True when the tangent restricted to the free components is positive definite (the law is
     /// locally convex: a section in this state is materially stable). Spec Sec. 4 "Convexity".
     fn is_convex(&self, e: &Strain) -> bool {
-        let t = self.tangent(e);
-        let (idx, n) = free_index(self.shear(), self.extension());
-        let mut m = [[0.0f64; 3]; 3];
-        for i in 0..n {
-            for j in 0..n {
-                m[i][j] = t[(idx[i], idx[j])];
-            }
-        }
-        leading_minors_positive(m, n)
+        ConvexityTest::new(self.shear(), self.extension()).holds(&self.tangent(e))
     }
 
     /// The smallest eigenvalue of the tangent restricted to the free components (units of the
@@ -79,6 +71,42 @@ pub trait SectionLaw: std::fmt::Debug + Send + Sync {
                 m.symmetric_eigenvalues().min()
             }
         }
+    }
+}
+
+/// [`SectionLaw::is_convex`] on a tangent already evaluated (the assembly's, at every Gauss
+/// point): the free block of the tangent positive definite. Built once per law (its free
+/// components), then about 20 flops a call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ConvexityTest {
+    idx: [usize; 3],
+    n: usize,
+}
+
+impl ConvexityTest {
+    /// The test for a law with these constraints.
+    pub fn new(shear: Constraint, extension: Constraint) -> Self {
+        let (idx, n) = free_index(shear, extension);
+        Self { idx, n }
+    }
+
+    /// The test for `law`.
+    pub fn for_law(law: &dyn SectionLaw) -> Self {
+        Self::new(law.shear(), law.extension())
+    }
+
+    /// True when the free block of the tangent `t` (`Hess Phi` in `(a, gamma, kappa)`
+    /// order) is positive definite; the same decision as [`SectionLaw::is_convex`] at the
+    /// strain whose tangent `t` is.
+    #[inline]
+    pub fn holds(&self, t: &Matrix3<f64>) -> bool {
+        let mut m = [[0.0f64; 3]; 3];
+        for i in 0..self.n {
+            for j in 0..self.n {
+                m[i][j] = t[(self.idx[i], self.idx[j])];
+            }
+        }
+        leading_minors_positive(m, self.n)
     }
 }
 

@@ -355,6 +355,7 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
         tangent: base.t.clone(),
         index: base.index,
         lagged: base.lagged,
+        convex: Some(base.convex),
     };
     if fold {
         // (A zero slope at A gets the sign of `base_slope` and B's magnitude: the first
@@ -380,7 +381,9 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
             stop: None,
         });
     }
-    if opts.detect_convexity_loss && base.convex {
+    // (`B`'s convexity from its own evaluation: the Gauss points are searched only when it
+    // is lost.)
+    if opts.detect_convexity_loss && base.convex && b_state.convex != Some(true) {
         if let Some((x, strain)) = first_non_convex(disc, &b_state.u) {
             // Regula falsi on the smallest convexity margin where its signs at A and B agree
             // with the convexity test (30 bisection steps to 1e-9 before, about 8 now);

@@ -171,6 +171,9 @@ pub(crate) struct State {
     /// The tangent and index are the previous Newton iterate's (see
     /// [`ContinuationOptions::lagged_tangent_step`]), consistent with the base's.
     pub lagged: bool,
+    /// The law convex at every Gauss point (from the point's last evaluation; `None` without
+    /// a section law): [`super::first_non_convex`] finds none.
+    pub convex: Option<bool>,
 }
 
 /// A corrected equilibrium with its tangent matrix and factorisation.
@@ -692,7 +695,10 @@ impl<'a> Continuation<'a> {
             f = f.min((0.5 * o.max_angle / angle).max(0.25));
         }
         self.ds = (ds * f).clamp(o.ds_min, o.ds_max);
-        let convex = first_non_convex(self.disc, &sol.u).is_none();
+        // (From the point's last evaluation; the Gauss points again only without it.)
+        let convex = sol
+            .convex
+            .unwrap_or_else(|| first_non_convex(self.disc, &sol.u).is_none());
         let curvature = curvature(&self.metric, &self.base.t, &sol.tangent, ds);
         self.force_exact = false;
         let pushed = self.pending.len() - pending_before;
@@ -870,7 +876,16 @@ pub(crate) fn bordered_tangent(
 ) -> Result<Tangent, StepFailure> {
     let rp = disc.load_derivative(u);
     let b = factor.solve(&rp).map_err(StepFailure::Singular)?;
-    let denom = metric.wp * border.p - metric.wu * dot(&border.u, &b);
+    tangent_from_solve(metric, &b, border)
+}
+
+/// The bordered tangent from `b = K^{-1} R_p` (see [`bordered_tangent`]).
+fn tangent_from_solve(
+    metric: &Metric,
+    b: &[f64],
+    border: &Tangent,
+) -> Result<Tangent, StepFailure> {
+    let denom = metric.wp * border.p - metric.wu * dot(&border.u, b);
     let tp = 1.0 / denom;
     let mut t = Tangent {
         u: b.iter().map(|v| -tp * v).collect(),
@@ -878,15 +893,18 @@ pub(crate) fn bordered_tangent(
     };
     metric.normalise(&mut t).ok_or_else(|| {
         StepFailure::Singular(SingularTangent {
-            n: u.len(),
+            n: b.len(),
             reason: "bordered tangent system singular".into(),
         })
     })?;
     Ok(t)
 }
 
+/// One evaluation: the residual, `K` when asked, and the law's convexity at the state.
+type Evaluated = (Vec<f64>, Option<BandMatrix>, Option<bool>);
+
 /// The residual at `(u, p)` and, if `tangent`, `K`, assembled into `spare`'s storage where it
-/// fits (counted in `stats`).
+/// fits (counted in `stats`), and whether the law is convex at every Gauss point.
 fn evaluate_with(
     disc: &Discretisation,
     u: &[f64],
@@ -894,7 +912,7 @@ fn evaluate_with(
     tangent: bool,
     spare: Option<BandMatrix>,
     stats: &mut Stats,
-) -> Result<(Vec<f64>, Option<BandMatrix>), EvalError> {
+) -> Result<Evaluated, EvalError> {
     let ev = disc.evaluate_reusing(
         u,
         p,
@@ -906,7 +924,7 @@ fn evaluate_with(
     )?;
     stats.residuals += 1;
     stats.tangents += usize::from(tangent);
-    Ok((ev.residual, ev.tangent))
+    Ok((ev.residual, ev.tangent, ev.convex))
 }
 
 fn evaluate(
@@ -915,7 +933,7 @@ fn evaluate(
     p: f64,
     stats: &mut Stats,
 ) -> Result<(Vec<f64>, BandMatrix), EvalError> {
-    let (r, k) = evaluate_with(disc, u, p, true, None, stats)?;
+    let (r, k, _) = evaluate_with(disc, u, p, true, None, stats)?;
     // The tangent was requested, so it is present.
     let k = k.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
     Ok((r, k))
@@ -1003,11 +1021,15 @@ pub(crate) fn correct(
     if !disc.step_is_continuous(&base.u, &u) {
         return Err(StepFailure::Discontinuous);
     }
-    let (mut r, k0) = evaluate(disc, &u, p, stats).map_err(StepFailure::LawLimit)?;
+    let (mut r, k0, mut convex) =
+        evaluate_with(disc, &u, p, true, None, stats).map_err(StepFailure::LawLimit)?;
+    let k0 = k0.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
     let mut k = IterateTangent::Assembled(k0);
     // Storage of a factor no longer needed, for the next factorisation (no allocation, and no
     // page faults of fresh memory at large `n`; the same for `K` below).
     let mut spare_l: Option<Vec<f64>> = None;
+    // The last iteration's `K^{-1} R_p`, kept for a lagged point's tangent.
+    let mut last_b: Option<Vec<f64>> = None;
     let mut rn = norm_inf(&r);
     let mut history: Vec<f64> = vec![rn];
     let mut last_step = f64::INFINITY;
@@ -1031,7 +1053,13 @@ pub(crate) fn correct(
         let (kc, factor) = match k {
             IterateTangent::Lagged(kl, factor) => {
                 if done {
-                    let tangent = bordered_tangent(disc, metric, &factor, &u, &base.t)?;
+                    // `K^{-1} R_p` of the lagged factor is the last iteration's `b` (at the
+                    // previous iterate's `R_p`: the same for dead loads, within the lag for
+                    // the end couples of unshearable elements); no solve.
+                    let tangent = match last_b.take() {
+                        Some(b) => tangent_from_solve(metric, &b, &base.t)?,
+                        None => bordered_tangent(disc, metric, &factor, &u, &base.t)?,
+                    };
                     let index = disc.stability_index(&factor);
                     let fold = events::base_slope(metric.wp, base, p) * tangent.p < 0.0;
                     if index == base.index && !fold {
@@ -1044,6 +1072,7 @@ pub(crate) fn correct(
                                 tangent,
                                 index,
                                 lagged: true,
+                                convex,
                             },
                             k: kl,
                             factor: *factor,
@@ -1053,7 +1082,7 @@ pub(crate) fn correct(
                 // The tangent at `u` after all (not converged, or the lagged one shows an
                 // event), in the lagged one's storage.
                 spare_l = factor.into_storage();
-                let (rr, kk) = evaluate_with(disc, &u, p, true, Some(kl), stats)
+                let (rr, kk, _) = evaluate_with(disc, &u, p, true, Some(kl), stats)
                     .map_err(StepFailure::LawLimit)?;
                 let kk = kk.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
                 r = rr;
@@ -1081,6 +1110,7 @@ pub(crate) fn correct(
                     tangent,
                     index,
                     lagged: false,
+                    convex,
                 },
                 k: kc,
                 factor,
@@ -1113,7 +1143,9 @@ pub(crate) fn correct(
                     reason: "bordered system singular".into(),
                 }));
             }
-            (a.iter().zip(&b).map(|(x, y)| x - dp * y).collect(), dp)
+            let du = a.iter().zip(&b).map(|(x, y)| x - dp * y).collect();
+            last_b = Some(b);
+            (du, dp)
         };
         // The full step relative to the state: the displacements' against `||u||_inf`, the
         // load's against `|p|` (a slender column's load is ~1e-8 of `||u||`).
@@ -1152,8 +1184,8 @@ pub(crate) fn correct(
             let spare = if with_tangent { spare_k.take() } else { None };
             let trial = evaluate_with(disc, &tu, tp, with_tangent, spare, stats);
             match trial {
-                Ok((rr, kk)) => {
-                    accepted = Some((tu, tp, rr, kk));
+                Ok((rr, kk, cv)) => {
+                    accepted = Some((tu, tp, rr, kk, cv));
                     break;
                 }
                 Err(e) => {
@@ -1164,7 +1196,8 @@ pub(crate) fn correct(
             }
         }
         match accepted {
-            Some((tu, tp, rr, kk)) => {
+            Some((tu, tp, rr, kk, cv)) => {
+                convex = cv;
                 last_step = if alpha == 1.0 {
                     full_step
                 } else {

@@ -928,6 +928,7 @@ impl StripDiscretisation {
             energy,
             residual: r,
             tangent: k,
+            convex: None,
         })
     }
 
