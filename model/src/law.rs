@@ -98,14 +98,23 @@ impl ConvexityTest {
     /// True when the free block of the tangent `t` (`Hess Phi` in `(a, gamma, kappa)`
     /// order) is positive definite; the same decision as [`SectionLaw::is_convex`] at the
     /// strain whose tangent `t` is.
-    #[inline]
+    #[inline(always)]
     pub fn holds(&self, t: &Matrix3<f64>) -> bool {
-        let mut m = [[0.0f64; 3]; 3];
-        for i in 0..self.n {
-            for j in 0..self.n {
-                m[i][j] = t[(self.idx[i], self.idx[j])];
-            }
-        }
+        let at = |i: usize, j: usize| t[(self.idx[i], self.idx[j])];
+        let m = match self.n {
+            // (All free: the block is `t` itself, read without the index table.)
+            3 => [
+                [t[(0, 0)], t[(0, 1)], t[(0, 2)]],
+                [t[(1, 0)], t[(1, 1)], t[(1, 2)]],
+                [t[(2, 0)], t[(2, 1)], t[(2, 2)]],
+            ],
+            2 => [
+                [at(0, 0), at(0, 1), 0.0],
+                [at(1, 0), at(1, 1), 0.0],
+                [0.0; 3],
+            ],
+            _ => [[at(0, 0), 0.0, 0.0], [0.0; 3], [0.0; 3]],
+        };
         leading_minors_positive(m, self.n)
     }
 }
@@ -133,6 +142,7 @@ fn free_index(shear: Constraint, extension: Constraint) -> ([usize; 3], usize) {
 /// point (the stack Cholesky it replaces cost about 200 instructions a call, 2.3% of a trace's
 /// instructions). It decides as nalgebra's `cholesky().is_some()` except within round-off of
 /// singular (test below, 4000 matrices within 1e-3 of singular).
+#[inline(always)]
 fn leading_minors_positive(m: [[f64; 3]; 3], n: usize) -> bool {
     // (`d > 0.0` is false for NaN.)
     let d1 = m[0][0];
