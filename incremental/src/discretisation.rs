@@ -684,12 +684,12 @@ impl BeamDiscretisation {
 
     /// Energy, residual and tangent of the law's internal energy plus the loads.
     pub fn evaluate(&self, u: &[f64], p: f64, need: Need) -> Result<Evaluation, EvalError> {
-        self.evaluate_reusing(u, p, need, None)
+        self.evaluate_into(u, p, need, None)
     }
 
     /// [`Self::evaluate`] with the tangent assembled into `spare`'s storage where it has the
     /// band's shape ([`DiscreteProblem::evaluate_reusing`]).
-    pub fn evaluate_reusing(
+    fn evaluate_into(
         &self,
         u: &[f64],
         p: f64,
@@ -1102,7 +1102,7 @@ impl DiscreteProblem for BeamDiscretisation {
         need: Need,
         spare: Option<BandMatrix>,
     ) -> Result<Evaluation, EvalError> {
-        BeamDiscretisation::evaluate_reusing(self, u, p, need, spare)
+        self.evaluate_into(u, p, need, spare)
     }
     fn load_derivative(&self, u: &[f64]) -> Vec<f64> {
         BeamDiscretisation::load_derivative(self, u)

@@ -214,13 +214,7 @@ impl Factor {
         if let (Some(f), None) = (&self.ldlt, &self.checked) {
             let (mut x, mut y) = (a.to_vec(), b.to_vec());
             f.solve2_in_place(&mut x, &mut y);
-            if x.iter().chain(&y).all(|v| v.is_finite()) {
-                return Ok((x, y));
-            }
-            return Err(SingularTangent {
-                n: self.n,
-                reason: "solution not finite".into(),
-            });
+            return Ok((self.finite(x)?, self.finite(y)?));
         }
         Ok((self.solve(a)?, self.solve(b)?))
     }
@@ -259,6 +253,11 @@ impl Factor {
             (None, Some(c)) => lu_solve(c.lu()?, b, self.n),
             (None, None) => unreachable!("Factor::new keeps the matrix when LDL^T fails"),
         };
+        self.finite(x)
+    }
+
+    /// `x`, or the error of a solution that is not finite.
+    fn finite(&self, x: Vec<f64>) -> Result<Vec<f64>, SingularTangent> {
         if x.iter().all(|v| v.is_finite()) {
             Ok(x)
         } else {
@@ -315,6 +314,11 @@ mod tests {
             // A tiny leading pivot makes the factor's growth large (a checked factor).
             k.add(0, 0, delta - k.get(0, 0));
             let f = Factor::new(&k).unwrap();
+            assert_eq!(
+                f.uses_lu(),
+                delta < 1e-6,
+                "n {n}: checked only with the tiny pivot"
+            );
             let a: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
             let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.11).cos() - 0.5).collect();
             let (x, y) = f.solve2(&a, &b).unwrap();

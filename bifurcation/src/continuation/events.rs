@@ -67,6 +67,22 @@ pub(crate) fn base_slope(wp: f64, a: &super::palc::Base, b_p: f64) -> f64 {
     }
 }
 
+/// The events a step from the base `a` to `b` shows at its ends, each where its detection is
+/// on: a fold (`dp/ds` changes sign against [`base_slope`]) and, without a fold, a change of
+/// the stability index.
+pub(crate) fn tangent_events(
+    opts: &ContinuationOptions,
+    wp: f64,
+    a: &super::palc::Base,
+    b: &State,
+) -> (bool, bool) {
+    let fold = opts.detect_folds && base_slope(wp, a, b.p) * b.tangent.p < 0.0;
+    let index_changed = opts.detect_branch_points
+        && !fold
+        && matches!((a.index, b.index), (Some(i), Some(j)) if i != j);
+    (fold, index_changed)
+}
+
 /// True when a fold and a stability change of two or more share one step: halve to separate.
 pub(crate) fn needs_separation(
     disc: &Discretisation,
@@ -292,10 +308,7 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
     let mut out: Vec<Event> = Vec::new();
     let mut suspect = false;
     let slope_a = base_slope(c.metric.wp, &base, b.st.p);
-    let fold = opts.detect_folds && slope_a * b.st.tangent.p < 0.0;
-    let index_changed = opts.detect_branch_points
-        && !fold
-        && matches!((base.index, b.st.index), (Some(i), Some(j)) if i != j);
+    let (fold, index_changed) = tangent_events(&opts, c.metric.wp, &base, &b.st);
     // (An `O(N)` pass over the strip's Gauss points: only for a step whose index changed.)
     let spurious = index_changed && past_spurious_onset(disc, &b.st.u).is_some();
     let bp = index_changed && !spurious;

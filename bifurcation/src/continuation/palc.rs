@@ -499,7 +499,6 @@ impl<'a> Continuation<'a> {
     /// documentation), corrected; lagged tangents allowed unless this is the redo of an
     /// undone step.
     fn correct_step(&mut self, sigma: f64) -> Result<Solved, StepFailure> {
-        let base = self.base.clone();
         let lag = if self.force_exact {
             0.0
         } else {
@@ -509,7 +508,7 @@ impl<'a> Continuation<'a> {
             self.disc,
             &self.opts,
             &self.metric,
-            &base,
+            &self.base,
             sigma,
             self.natural_sign,
             lag,
@@ -520,10 +519,7 @@ impl<'a> Continuation<'a> {
     /// True when the step from the base to `b` shows a fold or a stability change, the events
     /// [`events::scan`] locates from the end points' tangents and indices.
     fn shows_tangent_event(&self, b: &State) -> bool {
-        let fold = self.opts.detect_folds
-            && events::base_slope(self.metric.wp, &self.base, b.p) * b.tangent.p < 0.0;
-        let index = self.opts.detect_branch_points
-            && matches!((self.base.index, b.index), (Some(i), Some(j)) if i != j);
+        let (fold, index) = events::tangent_events(&self.opts, self.metric.wp, &self.base, b);
         fold || index
     }
 
@@ -533,19 +529,19 @@ impl<'a> Continuation<'a> {
     /// the lagged values).
     fn verify_base(&mut self) -> bool {
         self.lag.verified += 1;
-        let (u, p, border) = (self.base.u.clone(), self.base.p, self.base.t.clone());
-        let Ok((_, k)) = evaluate(self.disc, &u, p, &mut self.stats) else {
+        let b = &self.base;
+        let Ok((_, k, _)) = evaluate(self.disc, &b.u, b.p, None, &mut self.stats) else {
             return false;
         };
         let Ok(f) = Factor::new(&k) else {
             return false;
         };
         self.stats.factorisations += 1;
-        let Ok(t) = bordered_tangent(self.disc, &self.metric, &f, &u, &border) else {
+        let Ok(t) = bordered_tangent(self.disc, &self.metric, &f, &b.u, &b.t) else {
             return false;
         };
         let index = self.disc.stability_index(&f);
-        let same = index == self.base.index && (t.p >= 0.0) == (border.p >= 0.0);
+        let same = index == b.index && (t.p >= 0.0) == (b.t.p >= 0.0);
         if same || self.last_step.is_none() {
             self.base.index = index;
         }
@@ -591,11 +587,8 @@ impl<'a> Continuation<'a> {
     /// One accepted step: fills `pending` (special points, then the new point) or sets `stop`.
     fn advance(&mut self) {
         let o = self.opts.clone();
-        let start = StepStart {
-            base: self.base.clone(),
-            ds: self.ds,
-            specials: self.specials.len(),
-        };
+        // (The step's start, kept below only if its end is lagged.)
+        let (start_ds, start_specials) = (self.ds, self.specials.len());
         // The base's measures, once per step, only when a measure bound is set.
         let base_measures = (o.max_rotation_step.is_finite() || o.max_load_step.is_finite())
             .then(|| self.disc.measures(&self.base.u));
@@ -702,24 +695,32 @@ impl<'a> Continuation<'a> {
         let curvature = curvature(&self.metric, &self.base.t, &sol.tangent, ds);
         self.force_exact = false;
         let pushed = self.pending.len() - pending_before;
+        let s_next = self.base.s + ds;
+        let start_base = std::mem::replace(
+            &mut self.base,
+            Base {
+                u: sol.u,
+                p: sol.p,
+                t: sol.tangent,
+                s: s_next,
+                index: sol.index,
+                convex,
+                curvature,
+                lagged: sol.lagged,
+            },
+        );
         if sol.lagged {
             self.lag.lagged_points += 1;
             self.held = pushed;
-            self.last_step = Some(start);
+            self.last_step = Some(StepStart {
+                base: start_base,
+                ds: start_ds,
+                specials: start_specials,
+            });
         } else {
             self.held = 0;
             self.last_step = None;
         }
-        self.base = Base {
-            u: sol.u,
-            p: sol.p,
-            t: sol.tangent,
-            s: self.base.s + ds,
-            index: sol.index,
-            convex,
-            curvature,
-            lagged: sol.lagged,
-        };
     }
 
     /// Changes of the plotted measures from the base (measures `a`) to `(u, p)`: the larger
@@ -927,16 +928,18 @@ fn evaluate_with(
     Ok((ev.residual, ev.tangent, ev.convex))
 }
 
+/// [`evaluate_with`] with the tangent: the residual, `K` and the law's convexity.
 fn evaluate(
     disc: &Discretisation,
     u: &[f64],
     p: f64,
+    spare: Option<BandMatrix>,
     stats: &mut Stats,
-) -> Result<(Vec<f64>, BandMatrix), EvalError> {
-    let (r, k, _) = evaluate_with(disc, u, p, true, None, stats)?;
+) -> Result<(Vec<f64>, BandMatrix, Option<bool>), EvalError> {
+    let (r, k, convex) = evaluate_with(disc, u, p, true, spare, stats)?;
     // The tangent was requested, so it is present.
     let k = k.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
-    Ok((r, k))
+    Ok((r, k, convex))
 }
 
 /// Relative size of a full Newton step (displacements against `||u||_inf`, the load against
@@ -1022,8 +1025,7 @@ pub(crate) fn correct(
         return Err(StepFailure::Discontinuous);
     }
     let (mut r, k0, mut convex) =
-        evaluate_with(disc, &u, p, true, None, stats).map_err(StepFailure::LawLimit)?;
-    let k0 = k0.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
+        evaluate(disc, &u, p, None, stats).map_err(StepFailure::LawLimit)?;
     let mut k = IterateTangent::Assembled(k0);
     // Storage of a factor no longer needed, for the next factorisation (no allocation, and no
     // page faults of fresh memory at large `n`; the same for `K` below).
@@ -1050,41 +1052,30 @@ pub(crate) fn correct(
         let floor = stagnated
             || (last_step <= CONVERGED_STEP && criterion(&r, Some(kr), &u, tol, true).holds());
         let done = rn <= tol || floor;
+        // A converged iterate on a lagged factorisation keeps it when it shows no event
+        // against the base: its tangent (from the last iteration's `b = K^{-1} R_p`, at the
+        // previous iterate's `R_p`: the same for dead loads, within the lag for the end
+        // couples of unshearable elements; no solve) and its index.
+        let mut lagged_point = None;
+        if let (true, IterateTangent::Lagged(_, factor)) = (done, &k) {
+            let tangent = match last_b.take() {
+                Some(b) => tangent_from_solve(metric, &b, &base.t)?,
+                None => bordered_tangent(disc, metric, factor, &u, &base.t)?,
+            };
+            let index = disc.stability_index(factor);
+            let fold = events::base_slope(metric.wp, base, p) * tangent.p < 0.0;
+            if index == base.index && !fold {
+                lagged_point = Some((tangent, index));
+            }
+        }
         let (kc, factor) = match k {
+            IterateTangent::Lagged(kl, factor) if lagged_point.is_some() => (kl, *factor),
             IterateTangent::Lagged(kl, factor) => {
-                if done {
-                    // `K^{-1} R_p` of the lagged factor is the last iteration's `b` (at the
-                    // previous iterate's `R_p`: the same for dead loads, within the lag for
-                    // the end couples of unshearable elements); no solve.
-                    let tangent = match last_b.take() {
-                        Some(b) => tangent_from_solve(metric, &b, &base.t)?,
-                        None => bordered_tangent(disc, metric, &factor, &u, &base.t)?,
-                    };
-                    let index = disc.stability_index(&factor);
-                    let fold = events::base_slope(metric.wp, base, p) * tangent.p < 0.0;
-                    if index == base.index && !fold {
-                        return Ok(Solved {
-                            st: State {
-                                u,
-                                p,
-                                residual: rn,
-                                iterations: it,
-                                tangent,
-                                index,
-                                lagged: true,
-                                convex,
-                            },
-                            k: kl,
-                            factor: *factor,
-                        });
-                    }
-                }
                 // The tangent at `u` after all (not converged, or the lagged one shows an
                 // event), in the lagged one's storage.
                 spare_l = factor.into_storage();
-                let (rr, kk, _) = evaluate_with(disc, &u, p, true, Some(kl), stats)
-                    .map_err(StepFailure::LawLimit)?;
-                let kk = kk.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
+                let (rr, kk, _) =
+                    evaluate(disc, &u, p, Some(kl), stats).map_err(StepFailure::LawLimit)?;
                 r = rr;
                 let factor =
                     Factor::new_reusing(&kk, spare_l.take()).map_err(StepFailure::Singular)?;
@@ -1099,8 +1090,14 @@ pub(crate) fn correct(
             }
         };
         if done {
-            let tangent = bordered_tangent(disc, metric, &factor, &u, &base.t)?;
-            let index = disc.stability_index(&factor);
+            let lagged = lagged_point.is_some();
+            let (tangent, index) = match lagged_point {
+                Some(point) => point,
+                None => (
+                    bordered_tangent(disc, metric, &factor, &u, &base.t)?,
+                    disc.stability_index(&factor),
+                ),
+            };
             return Ok(Solved {
                 st: State {
                     u,
@@ -1109,7 +1106,7 @@ pub(crate) fn correct(
                     iterations: it,
                     tangent,
                     index,
-                    lagged: false,
+                    lagged,
                     convex,
                 },
                 k: kc,
@@ -1208,8 +1205,8 @@ pub(crate) fn correct(
                     (None, Some((kc, factor))) => IterateTangent::Lagged(kc, Box::new(factor)),
                     // (A residual-only trial is the first one, before `keep` is released.)
                     (None, None) => {
-                        let (_, kk) =
-                            evaluate(disc, &tu, tp, stats).map_err(StepFailure::LawLimit)?;
+                        let (_, kk, _) =
+                            evaluate(disc, &tu, tp, None, stats).map_err(StepFailure::LawLimit)?;
                         IterateTangent::Assembled(kk)
                     }
                 };
