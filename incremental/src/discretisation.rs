@@ -25,7 +25,7 @@ use crate::quadrature::gauss_legendre;
 use crate::scene::{End, LoadKind, Scene, SceneError, Support};
 use crate::shape;
 use nalgebra::Vector4;
-use softbeam_model::{Constraint, ConvexityTest, LawLimit, SectionLaw, Strain};
+use softbeam_model::{Constraint, LawLimit, SectionLaw, Strain};
 use thiserror::Error;
 
 /// Which element family a scene uses.
@@ -80,10 +80,6 @@ pub struct Evaluation {
     pub residual: Vec<f64>,
     /// Tangent `K` (if asked).
     pub tangent: Option<BandMatrix>,
-    /// Whether the law is convex at every Gauss point of this state (its tangent's free block
-    /// positive definite, the test of [`SectionLaw::is_convex`] on the tangent the assembly
-    /// evaluated anyway); `None` for a problem without a section law (the strip).
-    pub convex: Option<bool>,
 }
 
 /// Local dof -> list of (global dof, coefficient).
@@ -699,7 +695,7 @@ impl BeamDiscretisation {
         let mut k = need
             .tangent
             .then(|| BandMatrix::zeros_reusing(self.ndof, self.kd, spare));
-        let (mut energy, mut r, convex) = self.assemble(self.law, u, p, need, k.as_mut())?;
+        let (mut energy, mut r) = self.assemble(self.law, u, p, need, k.as_mut())?;
         // Loads: W = (f_fixed + p f_ref) . u  +  nonlinear end couples (Hermite).
         for (set, scale) in [(&self.fixed, 1.0), (&self.scaled, p)] {
             if scale == 0.0 {
@@ -740,7 +736,6 @@ impl BeamDiscretisation {
             energy,
             residual: r,
             tangent: k,
-            convex: Some(convex),
         })
     }
 
@@ -784,7 +779,7 @@ impl BeamDiscretisation {
         _p: f64,
         need: Need,
         mut k: Option<&mut BandMatrix>,
-    ) -> Result<(f64, Vec<f64>, bool), EvalError> {
+    ) -> Result<(f64, Vec<f64>), EvalError> {
         let mut r = if need.residual {
             vec![0.0; self.ndof]
         } else {
@@ -828,7 +823,7 @@ impl BeamDiscretisation {
                 self.assemble_with::<8>(law, u, tangent, &mut r, k, element::hermite)
             }
         }?;
-        Ok((energy.0, r, energy.1))
+        Ok((energy, r))
     }
 
     /// The element loop of [`BeamDiscretisation::assemble`] for one kernel with `NL` local
@@ -850,13 +845,12 @@ impl BeamDiscretisation {
             bool,
             &mut Work,
         ) -> Result<f64, element::GaussLimit>,
-    ) -> Result<(f64, bool), EvalError> {
+    ) -> Result<f64, EvalError> {
         let s = self.scene.slenderness;
         let nloc = NL;
         debug_assert_eq!(nloc, self.nloc());
         let residual = !r.is_empty();
         let mut wk = Work::new();
-        wk.convexity = Some(ConvexityTest::for_law(law));
         let mut buf: [f64; MAX_LOCAL];
         let mut energy = 0.0;
         for e in 0..self.ne {
@@ -924,7 +918,7 @@ impl BeamDiscretisation {
                 }
             }
         }
-        Ok((energy, wk.convex))
+        Ok(energy)
     }
 
     /// The fields at `X / L = x`: `(u, v, phi)` with `u = (x - X)/L`, `v = y/L`.

@@ -20,7 +20,7 @@ use crate::kinematics::{self, TimoshenkoPoint};
 use crate::quadrature::gauss_legendre;
 use crate::shape;
 use nalgebra::{Vector3, Vector4};
-use softbeam_model::{ConvexityTest, LawLimit, SectionLaw};
+use softbeam_model::{LawLimit, SectionLaw};
 
 /// Largest number of nodes of an element (Lagrange degree 4).
 pub(crate) const MAX_NODES: usize = 5;
@@ -109,11 +109,6 @@ impl Reference {
 pub(crate) struct Work {
     pub ge: [f64; MAX_LOCAL],
     pub ke: [f64; MAX_LOCAL * MAX_LOCAL],
-    /// The law's convexity test, applied to the law's tangent at every Gauss point the
-    /// kernels evaluate (`None`: not applied).
-    pub convexity: Option<ConvexityTest>,
-    /// True while every Gauss point tested so far is convex.
-    pub convex: bool,
 }
 
 impl Work {
@@ -121,8 +116,6 @@ impl Work {
         Self {
             ge: [0.0; MAX_LOCAL],
             ke: [0.0; MAX_LOCAL * MAX_LOCAL],
-            convexity: None,
-            convex: true,
         }
     }
 
@@ -172,8 +165,6 @@ pub(crate) fn timoshenko<const N: usize>(
     // Per Gauss point: the packed lower triangle of H~ (see `hessian_lower`).
     let mut hs = [[0.0; 10]; MAX_GAUSS];
     let mut energy = 0.0;
-    let test = wk.convexity;
-    let mut convex = true;
     for (g, hg) in hs.iter_mut().enumerate().take(nq) {
         let w = rf.w[g] * h / 2.0;
         let (nv, dv) = (&rf.n[g], &rf.d1[g]);
@@ -190,9 +181,6 @@ pub(crate) fn timoshenko<const N: usize>(
         let pt = TimoshenkoPoint::new(q, s);
         law.check(&pt.strain).map_err(|l| (g, l))?;
         let (phi, f, c) = law.evaluate(&pt.strain);
-        if let Some(t) = &test {
-            convex &= t.holds(&c);
-        }
         energy += w * phi;
         let gq = pt.gradient(&f);
         let wh = w * ih;
@@ -213,7 +201,6 @@ pub(crate) fn timoshenko<const N: usize>(
         }
     }
     wk.ge[..nl].copy_from_slice(&ge[..nl]);
-    wk.convex &= convex;
     if tangent {
         let ke = &mut wk.ke;
         for i in 0..N {
@@ -297,9 +284,6 @@ pub(crate) fn hermite(
         let sp = kinematics::euler_bernoulli(&Vector4::from(q), s);
         law.check(&sp.strain).map_err(|l| (g, l))?;
         let (phi, f, c) = law.evaluate(&sp.strain);
-        if let Some(t) = &wk.convexity {
-            wk.convex &= t.holds(&c);
-        }
         energy += w * phi;
         // The shear row of J and its Hessian vanish identically (gamma = 0).
         let gq = sp.jac.transpose() * Vector3::new(f.n, 0.0, f.m) * w;

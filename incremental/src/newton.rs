@@ -461,7 +461,6 @@ mod tests {
                 energy: 0.0,
                 residual,
                 tangent: Some(k),
-                convex: None,
             })
         }
         fn step_is_continuous(&self, _: &[f64], _: &[f64]) -> bool {

@@ -74,32 +74,26 @@ pub trait SectionLaw: std::fmt::Debug + Send + Sync {
     }
 }
 
-/// [`SectionLaw::is_convex`] on a tangent already evaluated (the assembly's, at every Gauss
-/// point): the free block of the tangent positive definite. Built once per law (its free
-/// components), then about 20 flops a call.
+/// The test of [`SectionLaw::is_convex`] on an evaluated tangent: its free block positive
+/// definite (the free components of a law's constraints, then about 20 flops a call).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ConvexityTest {
+struct ConvexityTest {
     idx: [usize; 3],
     n: usize,
 }
 
 impl ConvexityTest {
     /// The test for a law with these constraints.
-    pub fn new(shear: Constraint, extension: Constraint) -> Self {
+    fn new(shear: Constraint, extension: Constraint) -> Self {
         let (idx, n) = free_index(shear, extension);
         Self { idx, n }
-    }
-
-    /// The test for `law`.
-    pub fn for_law(law: &dyn SectionLaw) -> Self {
-        Self::new(law.shear(), law.extension())
     }
 
     /// True when the free block of the tangent `t` (`Hess Phi` in `(a, gamma, kappa)`
     /// order) is positive definite; the same decision as [`SectionLaw::is_convex`] at the
     /// strain whose tangent `t` is.
     #[inline(always)]
-    pub fn holds(&self, t: &Matrix3<f64>) -> bool {
+    fn holds(&self, t: &Matrix3<f64>) -> bool {
         let at = |i: usize, j: usize| t[(self.idx[i], self.idx[j])];
         let m = match self.n {
             // (All free: the block is `t` itself, read without the index table.)

@@ -30,7 +30,7 @@ pub mod strain;
 pub use analytic::{Critical, NoCritical, Support};
 pub use consistent::Consistent;
 pub use error::{InvalidParameter, LawLimit, RootError};
-pub use law::{Constraint, ConvexityTest, SectionLaw};
+pub use law::{Constraint, SectionLaw};
 pub use laws::{EulerBernoulli, LawKind, LinearElastica, Timoshenko, TimoshenkoExactThickness};
 pub use section::Section;
 pub use stiffness::{appendix2, Appendix2};

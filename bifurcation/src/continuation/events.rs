@@ -328,7 +328,7 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
             }
         }
     }
-    let b_state = if bp {
+    let mut b_state = if bp {
         // The branch-point test needs K at both ends: A's from a zero step.
         let ia = base.index;
         let pb = bp_probe(b, ia, None);
@@ -394,10 +394,14 @@ pub(crate) fn scan(c: &mut Continuation<'_>, b: Solved, ds: f64) -> (Vec<Event>,
             stop: None,
         });
     }
-    // (`B`'s convexity from its own evaluation: the Gauss points are searched only when it
-    // is lost.)
-    if opts.detect_convexity_loss && base.convex && b_state.convex != Some(true) {
-        if let Some((x, strain)) = first_non_convex(disc, &b_state.u) {
+    // `B`'s Gauss points searched once: for a loss inside the step, and as `B`'s convexity
+    // for the next step (`State::convex`).
+    let b_non_convex = opts
+        .detect_convexity_loss
+        .then(|| first_non_convex(disc, &b_state.u));
+    b_state.convex = b_non_convex.as_ref().map(Option::is_none);
+    if base.convex {
+        if let Some(Some((x, strain))) = b_non_convex {
             // Regula falsi on the smallest convexity margin where its signs at A and B agree
             // with the convexity test (30 bisection steps to 1e-9 before, about 8 now);
             // otherwise bisection on the test itself.

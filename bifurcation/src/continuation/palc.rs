@@ -171,8 +171,9 @@ pub(crate) struct State {
     /// The tangent and index are the previous Newton iterate's (see
     /// [`ContinuationOptions::lagged_tangent_step`]), consistent with the base's.
     pub lagged: bool,
-    /// The law convex at every Gauss point (from the point's last evaluation; `None` without
-    /// a section law): [`super::first_non_convex`] finds none.
+    /// The law convex at every Gauss point ([`super::first_non_convex`] finds none): set by
+    /// the step's scan where convexity loss is detected, which needs it anyway (`None`
+    /// before, and without detection).
     pub convex: Option<bool>,
 }
 
@@ -530,7 +531,7 @@ impl<'a> Continuation<'a> {
     fn verify_base(&mut self) -> bool {
         self.lag.verified += 1;
         let b = &self.base;
-        let Ok((_, k, _)) = evaluate(self.disc, &b.u, b.p, None, &mut self.stats) else {
+        let Ok((_, k)) = evaluate(self.disc, &b.u, b.p, None, &mut self.stats) else {
             return false;
         };
         let Ok(f) = Factor::new(&k) else {
@@ -688,10 +689,13 @@ impl<'a> Continuation<'a> {
             f = f.min((0.5 * o.max_angle / angle).max(0.25));
         }
         self.ds = (ds * f).clamp(o.ds_min, o.ds_max);
-        // (From the point's last evaluation; the Gauss points again only without it.)
-        let convex = sol
-            .convex
-            .unwrap_or_else(|| first_non_convex(self.disc, &sol.u).is_none());
+        // (From the scan, which searched the point's Gauss points once; without convexity-loss
+        // detection the base's convexity is not used.)
+        let convex = match sol.convex {
+            Some(c) => c,
+            None if o.detect_convexity_loss => first_non_convex(self.disc, &sol.u).is_none(),
+            None => true,
+        };
         let curvature = curvature(&self.metric, &self.base.t, &sol.tangent, ds);
         self.force_exact = false;
         let pushed = self.pending.len() - pending_before;
@@ -901,11 +905,8 @@ fn tangent_from_solve(
     Ok(t)
 }
 
-/// One evaluation: the residual, `K` when asked, and the law's convexity at the state.
-type Evaluated = (Vec<f64>, Option<BandMatrix>, Option<bool>);
-
 /// The residual at `(u, p)` and, if `tangent`, `K`, assembled into `spare`'s storage where it
-/// fits (counted in `stats`), and whether the law is convex at every Gauss point.
+/// fits (counted in `stats`).
 fn evaluate_with(
     disc: &Discretisation,
     u: &[f64],
@@ -913,7 +914,7 @@ fn evaluate_with(
     tangent: bool,
     spare: Option<BandMatrix>,
     stats: &mut Stats,
-) -> Result<Evaluated, EvalError> {
+) -> Result<(Vec<f64>, Option<BandMatrix>), EvalError> {
     let ev = disc.evaluate_reusing(
         u,
         p,
@@ -925,21 +926,21 @@ fn evaluate_with(
     )?;
     stats.residuals += 1;
     stats.tangents += usize::from(tangent);
-    Ok((ev.residual, ev.tangent, ev.convex))
+    Ok((ev.residual, ev.tangent))
 }
 
-/// [`evaluate_with`] with the tangent: the residual, `K` and the law's convexity.
+/// [`evaluate_with`] with the tangent: the residual and `K`.
 fn evaluate(
     disc: &Discretisation,
     u: &[f64],
     p: f64,
     spare: Option<BandMatrix>,
     stats: &mut Stats,
-) -> Result<(Vec<f64>, BandMatrix, Option<bool>), EvalError> {
-    let (r, k, convex) = evaluate_with(disc, u, p, true, spare, stats)?;
+) -> Result<(Vec<f64>, BandMatrix), EvalError> {
+    let (r, k) = evaluate_with(disc, u, p, true, spare, stats)?;
     // The tangent was requested, so it is present.
     let k = k.unwrap_or_else(|| BandMatrix::zeros(disc.ndof(), disc.bandwidth()));
-    Ok((r, k, convex))
+    Ok((r, k))
 }
 
 /// Relative size of a full Newton step (displacements against `||u||_inf`, the load against
@@ -1024,8 +1025,7 @@ pub(crate) fn correct(
     if !disc.step_is_continuous(&base.u, &u) {
         return Err(StepFailure::Discontinuous);
     }
-    let (mut r, k0, mut convex) =
-        evaluate(disc, &u, p, None, stats).map_err(StepFailure::LawLimit)?;
+    let (mut r, k0) = evaluate(disc, &u, p, None, stats).map_err(StepFailure::LawLimit)?;
     let mut k = IterateTangent::Assembled(k0);
     // Storage of a factor no longer needed, for the next factorisation (no allocation, and no
     // page faults of fresh memory at large `n`; the same for `K` below).
@@ -1074,7 +1074,7 @@ pub(crate) fn correct(
                 // The tangent at `u` after all (not converged, or the lagged one shows an
                 // event), in the lagged one's storage.
                 spare_l = factor.into_storage();
-                let (rr, kk, _) =
+                let (rr, kk) =
                     evaluate(disc, &u, p, Some(kl), stats).map_err(StepFailure::LawLimit)?;
                 r = rr;
                 let factor =
@@ -1107,7 +1107,8 @@ pub(crate) fn correct(
                     tangent,
                     index,
                     lagged,
-                    convex,
+                    // (Set by the step's scan, once per point.)
+                    convex: None,
                 },
                 k: kc,
                 factor,
@@ -1181,8 +1182,8 @@ pub(crate) fn correct(
             let spare = if with_tangent { spare_k.take() } else { None };
             let trial = evaluate_with(disc, &tu, tp, with_tangent, spare, stats);
             match trial {
-                Ok((rr, kk, cv)) => {
-                    accepted = Some((tu, tp, rr, kk, cv));
+                Ok((rr, kk)) => {
+                    accepted = Some((tu, tp, rr, kk));
                     break;
                 }
                 Err(e) => {
@@ -1193,8 +1194,7 @@ pub(crate) fn correct(
             }
         }
         match accepted {
-            Some((tu, tp, rr, kk, cv)) => {
-                convex = cv;
+            Some((tu, tp, rr, kk)) => {
                 last_step = if alpha == 1.0 {
                     full_step
                 } else {
@@ -1205,7 +1205,7 @@ pub(crate) fn correct(
                     (None, Some((kc, factor))) => IterateTangent::Lagged(kc, Box::new(factor)),
                     // (A residual-only trial is the first one, before `keep` is released.)
                     (None, None) => {
-                        let (_, kk, _) =
+                        let (_, kk) =
                             evaluate(disc, &tu, tp, None, stats).map_err(StepFailure::LawLimit)?;
                         IterateTangent::Assembled(kk)
                     }

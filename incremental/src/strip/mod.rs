@@ -928,7 +928,6 @@ impl StripDiscretisation {
             energy,
             residual: r,
             tangent: k,
-            convex: None,
         })
     }
 
