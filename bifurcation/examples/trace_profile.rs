@@ -12,6 +12,7 @@
 //!
 //! `cargo run --release -p softbeam-bifurcation --example trace_profile [-- ELEMENTS [strip NY [POINTS]]]`
 //! Profile: `valgrind --tool=callgrind target/release/examples/trace_profile`.
+//! `LAG=x` in the environment sets `ContinuationOptions::lagged_tangent_step` (default `1e-7`).
 
 use softbeam_bifurcation::continuation::{
     fundamental_critical_state, switch_from_critical, ContinuationOptions,
@@ -58,6 +59,10 @@ fn main() {
             Some(_) => args.get(4).and_then(|a| a.parse().ok()).unwrap_or(100) + 1,
             None => 501,
         },
+        lagged_tangent_step: std::env::var("LAG")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(ContinuationOptions::default().lagged_tangent_step),
         ..Default::default()
     };
     let t0 = Instant::now();

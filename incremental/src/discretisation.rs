@@ -25,7 +25,9 @@ use crate::quadrature::gauss_legendre;
 use crate::scene::{End, LoadKind, Scene, SceneError, Support};
 use crate::shape;
 use nalgebra::Vector4;
-use softbeam_model::{Constraint, LawLimit, SectionLaw, Strain};
+use softbeam_model::{
+    Constraint, EulerBernoulli, LawKind, LawLimit, SectionLaw, Strain, Timoshenko,
+};
 use thiserror::Error;
 
 /// Which element family a scene uses.
@@ -421,10 +423,10 @@ impl BeamDiscretisation {
         // definite: otherwise a rigid-body motion (or a support mechanism) is free. A free
         // mode shows as a pivot at round-off level of the diagonal.
         let probe = self;
-        let lin_law: &dyn SectionLaw = if self.family == Family::EulerBernoulli {
-            softbeam_model::LawKind::LinearUnshearable.law()
+        let lin_law = if self.family == Family::EulerBernoulli {
+            LawKind::LinearUnshearable
         } else {
-            softbeam_model::LawKind::Linear.law()
+            LawKind::Linear
         };
         let mut k = BandMatrix::zeros(self.ndof, self.kd);
         let u = vec![0.0; self.ndof];
@@ -695,7 +697,7 @@ impl BeamDiscretisation {
         let mut k = need
             .tangent
             .then(|| BandMatrix::zeros_reusing(self.ndof, self.kd, spare));
-        let (mut energy, mut r) = self.assemble(self.law, u, p, need, k.as_mut())?;
+        let (mut energy, mut r) = self.assemble(self.scene.law, u, p, need, k.as_mut())?;
         // Loads: W = (f_fixed + p f_ref) . u  +  nonlinear end couples (Hermite).
         for (set, scale) in [(&self.fixed, 1.0), (&self.scaled, p)] {
             if scale == 0.0 {
@@ -774,11 +776,11 @@ impl BeamDiscretisation {
     /// with the tangent, ~2 x 40 flops and 2 law evaluations without.
     fn assemble(
         &self,
-        law: &dyn SectionLaw,
+        law: LawKind,
         u: &[f64],
         _p: f64,
         need: Need,
-        mut k: Option<&mut BandMatrix>,
+        k: Option<&mut BandMatrix>,
     ) -> Result<(f64, Vec<f64>), EvalError> {
         let mut r = if need.residual {
             vec![0.0; self.ndof]
@@ -786,52 +788,101 @@ impl BeamDiscretisation {
             Vec::new()
         };
         let tangent = need.tangent && k.is_some();
-        let energy = match self.family {
-            Family::Timoshenko { order: 1 } => self.assemble_with::<6>(
-                law,
-                u,
-                tangent,
-                &mut r,
-                k.as_deref_mut(),
-                element::timoshenko::<2>,
-            ),
-            Family::Timoshenko { order: 2 } => self.assemble_with::<9>(
-                law,
-                u,
-                tangent,
-                &mut r,
-                k.as_deref_mut(),
-                element::timoshenko::<3>,
-            ),
-            Family::Timoshenko { order: 3 } => self.assemble_with::<12>(
-                law,
-                u,
-                tangent,
-                &mut r,
-                k.as_deref_mut(),
-                element::timoshenko::<4>,
-            ),
-            Family::Timoshenko { .. } => self.assemble_with::<15>(
-                law,
-                u,
-                tangent,
-                &mut r,
-                k.as_deref_mut(),
-                element::timoshenko::<5>,
-            ),
-            Family::EulerBernoulli => {
-                self.assemble_with::<8>(law, u, tangent, &mut r, k, element::hermite)
-            }
-        }?;
+        // The paper's law and its unshearable form, the scenes' defaults, are inlined into
+        // the kernels (the same operations as through the trait object, so the same bits);
+        // the other laws are called through it.
+        let energy = self.in_kernel_context(
+            #[inline(always)]
+            || match law {
+                LawKind::Timoshenko => self.assemble_family(&Timoshenko, u, tangent, &mut r, k),
+                LawKind::EulerBernoulli => {
+                    self.assemble_family(&EulerBernoulli, u, tangent, &mut r, k)
+                }
+                _ => self.assemble_family(law.law(), u, tangent, &mut r, k),
+            },
+        )?;
         Ok((energy, r))
+    }
+
+    /// Runs `f` compiled for AVX2 (x86-64-v3, detected at run time by `pulp`) where the CPU
+    /// has it, else as is. The kernels inlined into `f` then use 4-wide vectors; Rust never
+    /// contracts a multiply and an add into a fused one, so the results are bit for bit those
+    /// of the portable build.
+    #[inline(always)]
+    fn in_kernel_context<R>(&self, f: impl FnOnce() -> R) -> R {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return simd.vectorize(f);
+        }
+        f()
+    }
+
+    /// The element loop of [`Self::assemble`] for the mesh's family.
+    #[inline(always)]
+    fn assemble_family<L: SectionLaw + ?Sized>(
+        &self,
+        law: &L,
+        u: &[f64],
+        tangent: bool,
+        r: &mut [f64],
+        mut k: Option<&mut BandMatrix>,
+    ) -> Result<f64, EvalError> {
+        let r = &mut *r;
+        match self.family {
+            Family::Timoshenko { order: 1 } => self.assemble_with::<6, L>(
+                law,
+                u,
+                tangent,
+                r,
+                k.as_deref_mut(),
+                #[inline(always)]
+                |rf, h, s, law, d, t, wk| element::timoshenko::<2, L>(rf, h, s, law, d, t, wk),
+            ),
+            Family::Timoshenko { order: 2 } => self.assemble_with::<9, L>(
+                law,
+                u,
+                tangent,
+                r,
+                k.as_deref_mut(),
+                #[inline(always)]
+                |rf, h, s, law, d, t, wk| element::timoshenko::<3, L>(rf, h, s, law, d, t, wk),
+            ),
+            Family::Timoshenko { order: 3 } => self.assemble_with::<12, L>(
+                law,
+                u,
+                tangent,
+                r,
+                k.as_deref_mut(),
+                #[inline(always)]
+                |rf, h, s, law, d, t, wk| element::timoshenko::<4, L>(rf, h, s, law, d, t, wk),
+            ),
+            Family::Timoshenko { .. } => self.assemble_with::<15, L>(
+                law,
+                u,
+                tangent,
+                r,
+                k.as_deref_mut(),
+                #[inline(always)]
+                |rf, h, s, law, d, t, wk| element::timoshenko::<5, L>(rf, h, s, law, d, t, wk),
+            ),
+            Family::EulerBernoulli => self.assemble_with::<8, L>(
+                law,
+                u,
+                tangent,
+                r,
+                k,
+                #[inline(always)]
+                |rf, h, s, law, d, t, wk| element::hermite(rf, h, s, law, d, t, wk),
+            ),
+        }
     }
 
     /// The element loop of [`BeamDiscretisation::assemble`] for one kernel with `NL` local
     /// dofs. `r` is empty when the residual is not asked.
     #[inline(always)]
-    fn assemble_with<const NL: usize>(
+    fn assemble_with<const NL: usize, L: SectionLaw + ?Sized>(
         &self,
-        law: &dyn SectionLaw,
+        law: &L,
         u: &[f64],
         tangent: bool,
         r: &mut [f64],
@@ -840,7 +891,7 @@ impl BeamDiscretisation {
             &Reference,
             f64,
             f64,
-            &dyn SectionLaw,
+            &L,
             &[f64],
             bool,
             &mut Work,
@@ -1126,5 +1177,62 @@ impl DiscreteProblem for BeamDiscretisation {
     }
     fn model_name(&self) -> &'static str {
         self.scene.law.name()
+    }
+}
+
+#[cfg(test)]
+mod kernel_path_tests {
+    use super::*;
+    use crate::scene::{ColumnSupports, Resolution};
+
+    /// The assembly's fast path (the paper's law and its unshearable form inlined into the
+    /// kernels, compiled for AVX2 where the CPU has it) gives the residual, tangent and energy
+    /// of the portable path (every law through the trait object, no instruction-set context)
+    /// bit for bit: the same operations in the same order, and Rust never fuses a multiply
+    /// and an add. Every law on every element family, at a deformed, loaded state.
+    #[test]
+    fn fast_assembly_equals_the_portable_one_bit_for_bit() {
+        let mut cases = 0;
+        // (`euler` is inextensible: not discretised.)
+        for law in LawKind::ALL.into_iter().filter(|l| *l != LawKind::Euler) {
+            for order in [1, 2, 3, 4] {
+                let res = Resolution { elements: 7, order };
+                let scene = Scene::column(law, 12.0, ColumnSupports::Pinned, res);
+                let d = BeamDiscretisation::new(&scene).expect("a valid scene");
+                let u: Vec<f64> = (0..d.ndof())
+                    .map(|i| 0.002 * (0.7 * i as f64).sin())
+                    .collect();
+                for tangent in [false, true] {
+                    let need = Need {
+                        residual: true,
+                        tangent,
+                    };
+                    let mut k_fast = BandMatrix::zeros(d.ndof, d.kd);
+                    let mut k_port = BandMatrix::zeros(d.ndof, d.kd);
+                    let (e_fast, r_fast) = d
+                        .assemble(law, &u, 0.3, need, Some(&mut k_fast))
+                        .expect("fast path");
+                    let mut r_port = vec![0.0; d.ndof];
+                    let e_port = d
+                        .assemble_family(law.law(), &u, tangent, &mut r_port, Some(&mut k_port))
+                        .expect("portable path");
+                    assert_eq!(e_fast.to_bits(), e_port.to_bits(), "{law:?} order {order}");
+                    assert!(
+                        r_fast
+                            .iter()
+                            .zip(&r_port)
+                            .all(|(a, b)| a.to_bits() == b.to_bits()),
+                        "{law:?} order {order}: residual"
+                    );
+                    assert_eq!(k_fast, k_port, "{law:?} order {order}: tangent");
+                    if tangent {
+                        assert!(k_fast.max_abs() > 0.0);
+                    }
+                    cases += 1;
+                }
+            }
+        }
+        // 6 laws x 4 orders x 2 (the Hermite laws ignore the order).
+        assert_eq!(cases, 48);
     }
 }

@@ -146,12 +146,12 @@ pub(crate) type GaussLimit = (usize, LawLimit);
 /// Cost per Gauss point: one `sin_cos`, one law evaluation, `~14 N` flops for `q` and the
 /// residual; with the tangent ~50 flops for `H~` plus ~30 flops per node pair `i >= j`
 /// (quadratic element: ~230 flops per Gauss point).
-#[inline]
-pub(crate) fn timoshenko<const N: usize>(
+#[inline(always)]
+pub(crate) fn timoshenko<const N: usize, L: SectionLaw + ?Sized>(
     rf: &Reference,
     h: f64,
     s: f64,
-    law: &dyn SectionLaw,
+    law: &L,
     d: &[f64],
     tangent: bool,
     wk: &mut Work,
@@ -257,12 +257,12 @@ const HERMITE_DOF: [(usize, usize, usize); 8] = [
 ///
 /// Cost per Gauss point: the kinematics of [`kinematics::euler_bernoulli`] (one `sqrt`, ~150
 /// flops with its Hessians), one law evaluation, ~150 flops for `H`, ~140 for `B^T H B`.
-#[inline]
-pub(crate) fn hermite(
+#[inline(always)]
+pub(crate) fn hermite<L: SectionLaw + ?Sized>(
     rf: &Reference,
     h: f64,
     s: f64,
-    law: &dyn SectionLaw,
+    law: &L,
     d: &[f64],
     tangent: bool,
     wk: &mut Work,

@@ -33,7 +33,7 @@ pub struct StrainPoint {
 /// `1 - cos(phi) = 2 sin^2(phi / 2)` without cancellation and without a second transcendental:
 /// `sin^2(phi) / (1 + cos(phi))` where `cos(phi) > 0`, else `1 - cos(phi)` (no cancellation
 /// either way; a few ulps).
-#[inline]
+#[inline(always)]
 fn versine(sp: f64, cp: f64) -> f64 {
     if cp > 0.0 {
         sp * sp / (1.0 + cp)
@@ -63,7 +63,7 @@ pub struct TimoshenkoPoint {
 
 impl TimoshenkoPoint {
     /// The strain at `q = (u', v', phi, phi')`: one `sin_cos`, one division by `1 + cos`.
-    #[inline]
+    #[inline(always)]
     pub fn new(q: [f64; 4], s: f64) -> Self {
         let [du, dv, phi, dphi] = q;
         let (sp, cp) = crate::trig::sin_cos(phi);
@@ -78,7 +78,7 @@ impl TimoshenkoPoint {
     }
 
     /// `J^T f`: the generalised force conjugate to `q` (8 flops).
-    #[inline]
+    #[inline(always)]
     pub fn gradient(&self, f: &Forces) -> [f64; 4] {
         let (sp, cp) = (self.sin, self.cos);
         let a = 1.0 + self.strain.ext;

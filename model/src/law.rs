@@ -161,6 +161,7 @@ pub fn free_components(shear: Constraint, extension: Constraint) -> Vec<usize> {
 }
 
 /// Validates that every strain component is finite and `a > 0`.
+#[inline]
 pub(crate) fn check_basic(e: &Strain) -> Result<(), LawLimit> {
     // Fast path (the assembly calls this at every Gauss point).
     if e.ext.is_finite() && e.gamma.is_finite() && e.kappa.is_finite() && e.a() > 0.0 {

@@ -12,6 +12,7 @@ use std::fmt;
 use std::str::FromStr;
 
 /// `a^2 - 1 = ext (2 + ext)`, free of cancellation near `a = 1`.
+#[inline]
 fn a2_minus_1(ext: f64) -> f64 {
     ext * (2.0 + ext)
 }
@@ -70,6 +71,7 @@ fn neo_hookean_membrane(e: &Strain) -> (f64, f64, f64) {
 
 /// The paper's law and its unshearable form: energy, forces and tangent in one pass with a
 /// single division (powers of `1/a`), ~35 flops.
+#[inline]
 fn truncated(e: &Strain, shear: bool) -> (f64, Forces, Matrix3<f64>) {
     let a = e.a();
     let g = if shear { e.gamma } else { 0.0 };
@@ -119,6 +121,7 @@ impl SectionLaw for Timoshenko {
     fn extension(&self) -> Constraint {
         Constraint::Free
     }
+    #[inline]
     fn check(&self, e: &Strain) -> Result<(), LawLimit> {
         check_basic(e)
     }
@@ -131,6 +134,7 @@ impl SectionLaw for Timoshenko {
     fn tangent(&self, e: &Strain) -> Matrix3<f64> {
         truncated(e, true).2
     }
+    #[inline]
     fn evaluate(&self, e: &Strain) -> (f64, Forces, Matrix3<f64>) {
         truncated(e, true)
     }
@@ -146,6 +150,7 @@ impl SectionLaw for EulerBernoulli {
     fn extension(&self) -> Constraint {
         Constraint::Free
     }
+    #[inline]
     fn check(&self, e: &Strain) -> Result<(), LawLimit> {
         check_basic(e)
     }
@@ -158,6 +163,7 @@ impl SectionLaw for EulerBernoulli {
     fn tangent(&self, e: &Strain) -> Matrix3<f64> {
         truncated(e, false).2
     }
+    #[inline]
     fn evaluate(&self, e: &Strain) -> (f64, Forces, Matrix3<f64>) {
         truncated(e, false)
     }

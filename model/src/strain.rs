@@ -31,6 +31,7 @@ impl Strain {
     };
 
     /// From `a - 1`, `gamma` and `kappa H`.
+    #[inline]
     pub fn new(ext: f64, gamma: f64, kappa: f64) -> Self {
         Self { ext, gamma, kappa }
     }
@@ -46,6 +47,7 @@ impl Strain {
     }
 
     /// The normal stretch `a = 1 + lambda_n`.
+    #[inline]
     pub fn a(&self) -> f64 {
         1.0 + self.ext
     }
