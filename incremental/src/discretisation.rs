@@ -930,11 +930,14 @@ impl BeamDiscretisation {
                         }
                     }
                     if let Some(k) = k.as_deref_mut().filter(|_| tangent) {
-                        // Lower triangle of k_e into columns g0 + l2, rows g0 + l1 >= g0 + l2.
-                        for l2 in 0..nloc {
-                            let col = &mut k.band_column_mut(g0 + l2)[..nloc - l2];
-                            for (c, l1) in col.iter_mut().zip(l2..nloc) {
-                                *c += wk.ke[l1 * nloc + l2];
+                        // Column l2 of k_e's lower band into column g0 + l2 (rows
+                        // g0 + l2 ..): whole columns of NL entries, the ones past the
+                        // element's last row zero (the band has at least NL - 1
+                        // sub-diagonals, and padding rows past the matrix).
+                        for (l2, src) in wk.ke[..NL * NL].chunks_exact(NL).enumerate() {
+                            let col = &mut k.band_column_mut(g0 + l2)[..NL];
+                            for (c, v) in col.iter_mut().zip(src) {
+                                *c += v;
                             }
                         }
                     }
@@ -949,10 +952,9 @@ impl BeamDiscretisation {
                         }
                     }
                     if let Some(k) = k.as_deref_mut().filter(|_| tangent) {
-                        wk.symmetrise(nloc);
                         for l1 in 0..nloc {
                             for l2 in 0..nloc {
-                                let v = wk.ke[l1 * nloc + l2];
+                                let v = wk.entry(nloc, l1, l2);
                                 if v == 0.0 {
                                     continue;
                                 }

@@ -104,8 +104,10 @@ impl Reference {
     }
 }
 
-/// Local residual and tangent of one element (row-major `nloc x nloc`; the kernels fill the
-/// lower triangle `l1 >= l2`).
+/// Local residual and tangent of one element. The kernels fill the tangent's lower triangle
+/// in band layout, like the global band: entry `(l1, l2)`, `l1 >= l2`, at
+/// `ke[l2 * nloc + (l1 - l2)]`; the other entries of each column (`l1 - l2 >= nloc - l2`)
+/// stay zero, so a column adds to the global band's column as a whole `nloc`-vector.
 pub(crate) struct Work {
     pub ge: [f64; MAX_LOCAL],
     pub ke: [f64; MAX_LOCAL * MAX_LOCAL],
@@ -119,13 +121,11 @@ impl Work {
         }
     }
 
-    /// Copies the lower triangle of the `nloc x nloc` tangent to the upper one.
-    pub fn symmetrise(&mut self, nloc: usize) {
-        for l1 in 0..nloc {
-            for l2 in 0..l1 {
-                self.ke[l2 * nloc + l1] = self.ke[l1 * nloc + l2];
-            }
-        }
+    /// Entry `(l1, l2)` of the symmetric `nloc x nloc` tangent (either triangle).
+    #[inline]
+    pub fn entry(&self, nloc: usize, l1: usize, l2: usize) -> f64 {
+        let (r, c) = if l1 >= l2 { (l1, l2) } else { (l2, l1) };
+        self.ke[c * nloc + (r - c)]
     }
 }
 
@@ -133,7 +133,7 @@ impl Work {
 pub(crate) type GaussLimit = (usize, LawLimit);
 
 /// Timoshenko element with `N` nodes (degree `N - 1`, `N - 1` Gauss points): returns the
-/// element energy and fills `wk.ge` (and the lower triangle of `wk.ke` if `tangent`) from the
+/// element energy and fills `wk.ge` (and the lower band of `wk.ke` if `tangent`, see [`Work`]) from the
 /// local dofs `d` (`3 N` of them).
 ///
 /// The columns of `B` for node `j` are `dN_j/dX e_0`, `dN_j/dX e_1`, `N_j e_2 + dN_j/dX e_3`;
@@ -226,12 +226,20 @@ pub(crate) fn timoshenko<const N: usize, L: SectionLaw + ?Sized>(
                         k[1][2] += dn * h21 + dd * h31;
                     }
                 }
-                for (a, ka) in k.iter().enumerate() {
-                    for (b, &v) in ka.iter().enumerate() {
-                        if i != j || a >= b {
-                            ke[(3 * i + a) * nl + 3 * j + b] = v;
-                        }
-                    }
+                // Entry (3 i + a, 3 j + b) at column 3 j + b, offset 3 (i - j) + a - b.
+                let o = 3 * (i - j);
+                let c0 = 3 * j * nl + o;
+                let (c1, c2) = (c0 + nl, c0 + 2 * nl);
+                ke[c0] = k[0][0];
+                ke[c0 + 1] = k[1][0];
+                ke[c0 + 2] = k[2][0];
+                ke[c1] = k[1][1];
+                ke[c1 + 1] = k[2][1];
+                ke[c2] = k[2][2];
+                if i != j {
+                    ke[c1 - 1] = k[0][1];
+                    ke[c2 - 2] = k[0][2];
+                    ke[c2 - 1] = k[1][2];
                 }
             }
         }
@@ -253,10 +261,10 @@ const HERMITE_DOF: [(usize, usize, usize); 8] = [
 ];
 
 /// Cubic Hermite (unshearable) element: returns the element energy and fills `wk.ge` (and
-/// the lower triangle of `wk.ke` if `tangent`) from the 8 local dofs `d`.
+/// the lower band of `wk.ke` if `tangent`, see [`Work`]) from the 8 local dofs `d`.
 ///
 /// Cost per Gauss point: the kinematics of [`kinematics::euler_bernoulli`] (one `sqrt`, ~150
-/// flops with its Hessians), one law evaluation, ~150 flops for `H`, ~140 for `B^T H B`.
+/// flops with its Hessians), one law evaluation, ~150 flops for `H`, ~260 for `B^T H B` (the full 8 x 8, which vectorises).
 #[inline(always)]
 pub(crate) fn hermite<L: SectionLaw + ?Sized>(
     rf: &Reference,
@@ -269,9 +277,9 @@ pub(crate) fn hermite<L: SectionLaw + ?Sized>(
 ) -> Result<f64, GaussLimit> {
     let d = &d[..8];
     wk.ge[..8].fill(0.0);
-    if tangent {
-        wk.ke[..64].fill(0.0);
-    }
+    // The whole 8 x 8 tangent, row-major (kl[8 m + l]): full rows of 8 vectorise, which is
+    // faster than the triangle alone; its lower triangle goes to the band layout at the end.
+    let mut kl = [0.0; 64];
     let mut energy = 0.0;
     for g in 0..rf.nq {
         let w = rf.w[g] * h / 2.0;
@@ -292,17 +300,25 @@ pub(crate) fn hermite<L: SectionLaw + ?Sized>(
         }
         if tangent {
             let hq = (sp.jac.transpose() * c * sp.jac + sp.hess[0] * f.n + sp.hess[2] * f.m) * w;
-            // t[l][r] = (H B)_{r, l}.
-            let mut t = [[0.0; 4]; 8];
-            for (tl, &(k, r1, r2)) in t.iter_mut().zip(&HERMITE_DOF) {
-                for (r, v) in tl.iter_mut().enumerate() {
-                    *v = hq[(r, r1)] * d1[k] + hq[(r, r2)] * d2[k];
+            // t[r][l] = (H B)_{r, l}.
+            let mut t = [[0.0; 8]; 4];
+            for (l, &(k, r1, r2)) in HERMITE_DOF.iter().enumerate() {
+                for (r, tr) in t.iter_mut().enumerate() {
+                    tr[l] = hq[(r, r1)] * d1[k] + hq[(r, r2)] * d2[k];
                 }
             }
             for (m, &(k, r1, r2)) in HERMITE_DOF.iter().enumerate() {
-                for (l, tl) in t.iter().enumerate().take(m + 1) {
-                    wk.ke[m * 8 + l] += d1[k] * tl[r1] + d2[k] * tl[r2];
+                let row = &mut kl[m * 8..m * 8 + 8];
+                for ((c, a), b) in row.iter_mut().zip(&t[r1]).zip(&t[r2]) {
+                    *c += d1[k] * a + d2[k] * b;
                 }
+            }
+        }
+    }
+    if tangent {
+        for l in 0..8 {
+            for m in l..8 {
+                wk.ke[l * 8 + (m - l)] = kl[m * 8 + l];
             }
         }
     }

@@ -194,6 +194,7 @@ pub fn timoshenko(q: &Vector4<f64>, s: f64) -> StrainPoint {
 }
 
 /// Euler-Bernoulli kinematics at `q = (u', v', u'', v'')`.
+#[inline]
 pub fn euler_bernoulli(q: &Vector4<f64>, s: f64) -> StrainPoint {
     let (du, dv, ddu, ddv) = (q[0], q[1], q[2], q[3]);
     let xp = 1.0 + du;
