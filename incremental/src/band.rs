@@ -441,8 +441,10 @@ fn factor_column<M: Madd>(
 /// The maxima of column `j + KD + 1` of `K` are taken at the end of step `j`, when it first
 /// enters the window (no separate pass). Column `j + 1`, the next pivot column, is updated
 /// into registers and never stored before it is factored, so the pivot chain
-/// `D_j -> L_{j+1,j} -> D_{j+1}` is a division and a multiply-add; the other `KD - 1`
-/// columns are updated in memory, each as `KD` lanes (the multipliers padded with zeros past
+/// `D_j -> L_{j+1,j} -> D_{j+1}` is a division and a multiply-add; column `j + 2` is updated
+/// from memory into registers too (it is the next step's column `j + 1`: storing it and
+/// reloading it shifted by one entry would stall the pivot chain on store-to-load
+/// forwarding); the other `KD - 2` columns are updated in memory, each as `KD` lanes (the multipliers padded with zeros past
 /// row `j + KD`: those entries get `x - 0 L_kj = x`), i.e. whole 4-wide vectors where `KD`
 /// is a multiple of 4. Each entry receives the same operations in the same order as in
 /// [`factor_column`].
@@ -471,6 +473,9 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
     let mut dj = l[0];
     let mut cp = [0.0f64; P];
     cp[..KD].copy_from_slice(&l[1..=KD]);
+    // Column j + 1 (offsets 0..=KD), kept in registers from the step that updated it last.
+    let mut nx = [0.0f64; P];
+    nx[..w].copy_from_slice(&l[w..2 * w]);
     let mut ratio = *max_ratio;
     for j in 0..cols {
         // Columns j..=j+KD (entries (j + d) * w + (r - d), r <= KD, relative).
@@ -488,17 +493,26 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
         }
         win[0] = dj;
         win[1..=KD].copy_from_slice(&lv);
-        // Column j + 1 (rows j+1..=j+1+KD) into registers; its last row is outside j's band
+        // Column j + 1 (rows j+1..=j+1+KD), in registers; its last row is outside j's band
         // (multiplier 0).
         let l0 = lv[0];
-        let next = &win[w..2 * w];
-        let dn = M::nmadd(next[0], cp[0], l0);
+        let dn = M::nmadd(nx[0], cp[0], l0);
         let mut cn = [0.0f64; P];
-        for ((v, x), cr) in cn[..KD].iter_mut().zip(&next[1..]).zip(&cp[1..=KD]) {
+        for ((v, x), cr) in cn[..KD].iter_mut().zip(&nx[1..=KD]).zip(&cp[1..=KD]) {
             *v = M::nmadd(*x, *cr, l0);
         }
-        // Columns j + d, d = 2..=KD, rows j+d..j+d+KD-1, in memory.
-        for d in 2..=KD {
+        // Column j + 2 (rows j+2..=j+2+KD) from memory into registers, the next step's
+        // column j + 1 (not stored and reloaded shifted, which would stall on the
+        // store-to-load forwarding); its last row is outside j's band.
+        let l1 = lv[1];
+        let mut nn = [0.0f64; P];
+        let c2 = &win[2 * w..3 * w];
+        for ((v, x), cr) in nn[..KD].iter_mut().zip(&c2[..KD]).zip(&cp[1..=KD]) {
+            *v = M::nmadd(*x, *cr, l1);
+        }
+        nn[KD] = c2[KD];
+        // Columns j + d, d = 3..=KD, rows j+d..j+d+KD-1, in memory.
+        for d in 3..=KD {
             let ld = lv[d - 1];
             let col = &mut win[d * w..d * w + KD];
             for (x, cr) in col.iter_mut().zip(&cp[d - 1..d - 1 + KD]) {
@@ -507,10 +521,12 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
         }
         dj = dn;
         cp = cn;
+        nx = nn;
         raise_maxima::<KD>(src, &mut m, j + KD + 1);
     }
     l[cols * w] = dj;
     l[cols * w + 1..cols * w + 1 + KD].copy_from_slice(&cp[..KD]);
+    l[(cols + 1) * w..(cols + 2) * w].copy_from_slice(&nx[..w]);
     // The pivot growth, off the pivot chain (max is exact: any order gives the same value).
     for (mj, dcol) in m[..cols].iter().zip(l.chunks_exact(w)) {
         ratio = ratio.max(mj / dcol[0].abs());
