@@ -573,6 +573,7 @@ impl BeamDiscretisation {
     }
 
     /// `X / L` of Gauss point `g` of an element starting at `xa` of length `h`.
+    #[inline]
     fn gauss_x(&self, xa: f64, h: f64, g: usize) -> f64 {
         xa + (self.reference.xi[g] + 1.0) * h / 2.0
     }
@@ -603,6 +604,7 @@ impl BeamDiscretisation {
     }
 
     /// `q = B d` at Gauss point `g`.
+    #[inline]
     fn q_gauss(&self, h: f64, g: usize, d: &[f64]) -> Vector4<f64> {
         if let Family::Timoshenko { order } = self.family {
             // `B`'s non-zero entries only, summed in the same order as the dense rows below
@@ -670,6 +672,7 @@ impl BeamDiscretisation {
     /// The strain alone at `q` (the same values as [`Self::strain_point`]'s; the Timoshenko
     /// family without its Jacobian and Hessians, which the per-point convexity check and the
     /// measures do not need).
+    #[inline]
     fn strain_at(&self, q: &Vector4<f64>) -> Strain {
         match self.family {
             Family::Timoshenko { .. } => {
@@ -1073,6 +1076,42 @@ impl BeamDiscretisation {
         out
     }
 
+    /// The first Gauss point, in element order, of state `u` where the law is not convex
+    /// ([`SectionLaw::is_convex`] false): `(X / L, strain)`, or `None`. The answer of
+    /// searching [`Self::strains`], without building the list, compiled like the assembly
+    /// ([`Self::in_kernel_context`]; the paper's law and its unshearable form inlined): the
+    /// continuation asks it once per step. Cost: one strain and one law tangent per Gauss
+    /// point up to the first non-convex one.
+    pub fn first_non_convex(&self, u: &[f64]) -> Option<(f64, Strain)> {
+        self.in_kernel_context(
+            #[inline(always)]
+            || match self.scene.law {
+                LawKind::Timoshenko => self.first_non_convex_with(&Timoshenko, u),
+                LawKind::EulerBernoulli => self.first_non_convex_with(&EulerBernoulli, u),
+                _ => self.first_non_convex_with(self.law, u),
+            },
+        )
+    }
+
+    #[inline(always)]
+    fn first_non_convex_with<L: SectionLaw + ?Sized>(
+        &self,
+        law: &L,
+        u: &[f64],
+    ) -> Option<(f64, Strain)> {
+        for e in 0..self.ne {
+            let (xa, h) = self.geometry(e);
+            let d = self.gather(e, u);
+            for g in 0..self.reference.nq {
+                let strain = self.strain_at(&self.q_gauss(h, g, &d));
+                if !law.is_convex(&strain) {
+                    return Some((self.gauss_x(xa, h, g), strain));
+                }
+            }
+        }
+        None
+    }
+
     /// A force scale for convergence tests: the largest load entry at `p` (couples as `C / s`).
     /// Residuals are measured relative to it, so tiny loads are solved to the same relative
     /// accuracy as large ones; the round-off floor of the residual is handled by the solvers.
@@ -1172,6 +1211,9 @@ impl DiscreteProblem for BeamDiscretisation {
     fn law(&self) -> Option<&'static dyn SectionLaw> {
         Some(self.law)
     }
+    fn first_non_convex(&self, u: &[f64]) -> Option<(f64, Strain)> {
+        BeamDiscretisation::first_non_convex(self, u)
+    }
     fn with_slenderness(&self, s: f64) -> Result<Discretisation, SceneError> {
         let mut scene = self.scene.clone();
         scene.slenderness = s;
@@ -1236,5 +1278,48 @@ mod kernel_path_tests {
         }
         // 6 laws x 4 orders x 2 (the Hermite laws ignore the order).
         assert_eq!(cases, 48);
+    }
+
+    /// The fast convexity search finds the point (and the strain there, bit for bit) that
+    /// searching the list of Gauss-point strains with the law's own test finds, or none when
+    /// that finds none: every law, every element family, states from nearly straight to
+    /// strongly deformed (both answers occur).
+    #[test]
+    fn fast_convexity_search_equals_the_search_of_the_strains() {
+        let (mut some, mut none) = (0, 0);
+        for law in LawKind::ALL.into_iter().filter(|l| *l != LawKind::Euler) {
+            for order in [1, 2, 3, 4] {
+                let res = Resolution { elements: 9, order };
+                let scene = Scene::column(law, 6.0, ColumnSupports::Pinned, res);
+                let d = BeamDiscretisation::new(&scene).expect("a valid scene");
+                for amplitude in [0.002, 0.05, 0.2, 0.6] {
+                    let u: Vec<f64> = (0..d.ndof())
+                        .map(|i| -amplitude * (0.7 * i as f64).sin().abs())
+                        .collect();
+                    let slow = d
+                        .strains(&u)
+                        .into_iter()
+                        .find(|(_, e)| !d.law().is_convex(e));
+                    let fast = d.first_non_convex(&u);
+                    let bits = |r: &Option<(f64, Strain)>| {
+                        r.map(|(x, e)| [x, e.ext, e.gamma, e.kappa].map(f64::to_bits))
+                    };
+                    assert_eq!(
+                        bits(&fast),
+                        bits(&slow),
+                        "{law:?} order {order} {amplitude}"
+                    );
+                    if slow.is_some() {
+                        some += 1;
+                    } else {
+                        none += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            some > 0 && none > 0,
+            "{some} non-convex, {none} convex states"
+        );
     }
 }

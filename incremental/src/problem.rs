@@ -150,6 +150,14 @@ pub trait DiscreteProblem: Send + Sync + Debug {
     /// The section law, for a beam; `None` for a continuum (which has no section law: its
     /// convexity and forces are not those of a law).
     fn law(&self) -> Option<&'static dyn SectionLaw>;
+    /// The first Gauss point of state `u`, in the order of [`Self::strains`], where the law
+    /// is not convex ([`SectionLaw::is_convex`] false): `(X / L, strain)`; `None` when there
+    /// is none or no section law (the strip: its instabilities show in the stability index
+    /// only). The default searches [`Self::strains`]; a discretisation may do it faster.
+    fn first_non_convex(&self, u: &[f64]) -> Option<(f64, Strain)> {
+        let law = self.law()?;
+        self.strains(u).into_iter().find(|(_, e)| !law.is_convex(e))
+    }
 
     /// The number of negative pivots of the tangent's factorisation that are owed to
     /// constraints (e.g. one per pressure multiplier of an uncondensed mixed element): the

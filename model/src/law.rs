@@ -48,6 +48,7 @@ pub trait SectionLaw: std::fmt::Debug + Send + Sync {
 
     /// True when the tangent restricted to the free components is positive definite (the law is
     /// locally convex: a section in this state is materially stable). Spec Sec. 4 "Convexity".
+    #[inline]
     fn is_convex(&self, e: &Strain) -> bool {
         ConvexityTest::new(self.shear(), self.extension()).holds(&self.tangent(e))
     }
@@ -84,6 +85,7 @@ struct ConvexityTest {
 
 impl ConvexityTest {
     /// The test for a law with these constraints.
+    #[inline]
     fn new(shear: Constraint, extension: Constraint) -> Self {
         let (idx, n) = free_index(shear, extension);
         Self { idx, n }
@@ -114,6 +116,7 @@ impl ConvexityTest {
 }
 
 /// The free components of [`free_components`] without allocating: indices and count.
+#[inline]
 fn free_index(shear: Constraint, extension: Constraint) -> ([usize; 3], usize) {
     let mut idx = [0usize; 3];
     let mut n = 0;

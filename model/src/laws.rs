@@ -115,9 +115,11 @@ impl SectionLaw for Timoshenko {
     fn name(&self) -> &'static str {
         "timoshenko"
     }
+    #[inline]
     fn shear(&self) -> Constraint {
         Constraint::Free
     }
+    #[inline]
     fn extension(&self) -> Constraint {
         Constraint::Free
     }
@@ -131,6 +133,7 @@ impl SectionLaw for Timoshenko {
     fn forces(&self, e: &Strain) -> Forces {
         truncated(e, true).1
     }
+    #[inline]
     fn tangent(&self, e: &Strain) -> Matrix3<f64> {
         truncated(e, true).2
     }
@@ -144,9 +147,11 @@ impl SectionLaw for EulerBernoulli {
     fn name(&self) -> &'static str {
         "eb"
     }
+    #[inline]
     fn shear(&self) -> Constraint {
         Constraint::Fixed
     }
+    #[inline]
     fn extension(&self) -> Constraint {
         Constraint::Free
     }
@@ -160,6 +165,7 @@ impl SectionLaw for EulerBernoulli {
     fn forces(&self, e: &Strain) -> Forces {
         truncated(e, false).1
     }
+    #[inline]
     fn tangent(&self, e: &Strain) -> Matrix3<f64> {
         truncated(e, false).2
     }

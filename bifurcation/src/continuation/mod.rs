@@ -253,8 +253,7 @@ impl std::fmt::Display for StopReason {
 /// section law, such as the plane-strain strip: its instabilities show in the stability
 /// index only).
 pub fn first_non_convex(disc: &Discretisation, u: &[f64]) -> Option<(f64, Strain)> {
-    let law = disc.law()?;
-    disc.strains(u).into_iter().find(|(_, e)| !law.is_convex(e))
+    disc.first_non_convex(u)
 }
 
 /// `Some(strain)` when state `u`'s largest compressive principal strain passes the onset of
