@@ -12,7 +12,8 @@
 //!
 //! `cargo run --release -p softbeam-bifurcation --example trace_profile [-- ELEMENTS [strip NY [POINTS]]]`
 //! Profile: `valgrind --tool=callgrind target/release/examples/trace_profile`.
-//! `LAG=x` in the environment sets `ContinuationOptions::lagged_tangent_step` (default `1e-7`).
+//! `LAG=x` in the environment sets `ContinuationOptions::lagged_tangent_step` (default `1e-7`);
+//! `SPECIALS=1` prints the special points of the branch after the summary line.
 
 use softbeam_bifurcation::continuation::{
     fundamental_critical_state, switch_from_critical, ContinuationOptions,
@@ -84,4 +85,11 @@ fn main() {
         last.p,
         br.stop
     );
+    if std::env::var_os("SPECIALS").is_some() {
+        for (i, q) in br.points.iter().enumerate() {
+            if let Some(sp) = &q.special {
+                println!("point {i}: s = {:.4}, p = {:.6}, {sp:?}", q.s, q.p);
+            }
+        }
+    }
 }
