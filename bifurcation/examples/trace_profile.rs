@@ -86,6 +86,7 @@ fn main() {
         br.stop
     );
     if std::env::var_os("SPECIALS").is_some() {
+        println!("{:?}", br.lag);
         for (i, q) in br.points.iter().enumerate() {
             if let Some(sp) = &q.special {
                 println!("point {i}: s = {:.4}, p = {:.6}, {sp:?}", q.s, q.p);
