@@ -77,8 +77,10 @@
 //! error 0: it is the exact problem) at its cheapest level whose error estimate is within
 //! `T/2`; if even its finest level is not, the tolerance is reported as not met. On the platen
 //! column's critical load (reference: the closed form, which is exact for the strip) the strip
-//! is likewise the answer where no beam law qualifies, at its cheapest level (`2s x 2`, `4s x 4`,
-//! `8s x 8`) within `T/2` of the closed form (its discretisation error, known exactly there).
+//! is likewise the answer where no beam law qualifies, at its cheapest level within `T/2` of
+//! the closed form (its discretisation error, known exactly there), among the Q2 levels
+//! (`2s x 2`, `4s x 4`, `8s x 8`) and Q4 levels of elements about four times as long as thick
+//! (`m x 2`, `2m x 4`, `4m x 8`, `m = ceil(s / 2)`), cheapest first ([`platen_strip_levels`]).
 //!
 //! If no candidate meets both halves, the outcome says so and the result of the richest law at
 //! the finest resolution is returned with its estimates; the tolerance is then reported as not
@@ -169,7 +171,7 @@ pub struct Choice {
     /// Chosen Lagrange order (`None`: a closed form, or the cubic Hermite elements of an
     /// unshearable law, which have no order to choose).
     pub order: Option<usize>,
-    /// Plane-strain strip only: Q2 elements across the thickness.
+    /// Plane-strain strip only: elements across the thickness (of degree [`Self::order`]).
     pub thickness_elements: Option<usize>,
     /// Unknowns of the chosen discretisation (0 for a closed form).
     pub unknowns: usize,
@@ -481,9 +483,9 @@ impl Runner<'_> {
         sample
     }
 
-    /// The scene of the plane-strain strip at `nx x ny` Q2 elements.
-    fn strip_variant(&self, nx: usize, ny: usize) -> toml::Table {
-        let mut t = self.variant((LawKind::TimoshenkoExact, Some((nx, 2))));
+    /// The scene of the plane-strain strip at `nx x ny` elements of degree `order`.
+    fn strip_variant(&self, nx: usize, ny: usize, order: usize) -> toml::Table {
+        let mut t = self.variant((LawKind::TimoshenkoExact, Some((nx, order))));
         set(
             &mut t,
             "beam",
@@ -505,10 +507,11 @@ impl Runner<'_> {
         t
     }
 
-    /// The plane-strain strip at `nx x ny` Q2 elements: `Err` with the reason if it fails.
-    fn strip(&mut self, nx: usize, ny: usize) -> Result<Sample, String> {
+    /// The plane-strain strip at `nx x ny` elements of degree `order`: `Err` with the reason if
+    /// it fails.
+    fn strip(&mut self, nx: usize, ny: usize, order: usize) -> Result<Sample, String> {
         self.runs += 1;
-        let t = self.strip_variant(nx, ny);
+        let t = self.strip_variant(nx, ny, order);
         let sf = SceneFile::from_table(&t).map_err(|e| e.to_string())?;
         let plan = sf.plan().map_err(|e| e.to_string())?;
         // The strip's own unknowns (displacement, plate and pressure dofs), not a beam's.
@@ -546,6 +549,28 @@ enum ExactCase {
     /// for every mode (theory Sec. 9.2, 14), and the beam laws' platen column buckles in the
     /// sway mode at the pinned load (`k L = n pi`).
     Platen,
+}
+
+/// The strip meshes tried, cheapest first, for the platen column's critical load when no
+/// beam law meets the tolerance (the closed form is exact there, so each level's error is
+/// known): the reference ladder's Q2 levels `(2s, 2), (4s, 4), (8s, 8)` and Q4 levels
+/// `(m, 2), (2m, 4), (4m, 8)`, `m = ceil(s / 2)`, `s = ceil(L/H)`, whose elements are about
+/// four times as long as thick (their spurious onset, strain 0.275 at aspect 4, lies past
+/// the platen column's first critical strains for `L/H >= 3`), ordered by unknowns
+/// `2 (k nx + 1)(k ny + 1) + k (k + 1) / 2 nx ny` (ties: Q2 first). Q4 converges as `h^8`
+/// on the slab (docs/slab.md), so where Q2 needs its finest level Q4 meets the tolerance on a
+/// coarse one.
+pub fn platen_strip_levels(slenderness: f64) -> Vec<(usize, usize, usize)> {
+    let q2 = softbeam_incremental::strip_problem::reference_levels(slenderness);
+    let s = q2[0].0 / 2;
+    let m = s.div_ceil(2).max(1);
+    let mut levels: Vec<(usize, usize, usize)> = q2.iter().map(|&(nx, ny)| (nx, ny, 2)).collect();
+    levels.extend([(m, 2, 4), (2 * m, 4, 4), (4 * m, 8, 4)]);
+    let unknowns = |&(nx, ny, k): &(usize, usize, usize)| {
+        2 * (k * nx + 1) * (k * ny + 1) + k * (k + 1) / 2 * nx * ny
+    };
+    levels.sort_by_key(|l| (unknowns(l), l.2));
+    levels
 }
 
 /// The platen column's load scale (`P = scale p`): supports `platen` at both ends and one
@@ -723,7 +748,7 @@ pub fn choose(
     if opts.strip && exact_ref.is_none() {
         let mut failed = None;
         for (nx, ny) in strip_levels {
-            match runner.strip(nx, ny) {
+            match runner.strip(nx, ny, 2) {
                 Ok(smp) => strip_samples.push(smp),
                 Err(e) => {
                     mesh_dependent |= e.starts_with("SOLVER");
@@ -942,12 +967,19 @@ pub fn choose(
     let mut platen_strip_note = String::new();
     if best.is_none() && opts.strip && matches!(exact_scale, Some((_, ExactCase::Platen))) {
         let mut tried: Vec<String> = Vec::new();
-        for &(nx, ny) in &strip_levels {
-            let smp = match runner.strip(nx, ny) {
+        // An order whose level failed or was not verified (past its elements' spurious onset,
+        // which finer levels of the same aspect share) is not tried further.
+        let mut given_up: Vec<usize> = Vec::new();
+        for (nx, ny, k) in platen_strip_levels(plan.slenderness) {
+            if given_up.contains(&k) {
+                continue;
+            }
+            let smp = match runner.strip(nx, ny, k) {
                 Ok(smp) => smp,
                 Err(e) => {
-                    tried.push(format!("{nx}x{ny} failed: {e}"));
-                    break;
+                    tried.push(format!("Q{k} {nx}x{ny} failed: {e}"));
+                    given_up.push(k);
+                    continue;
                 }
             };
             let unverified = match &smp.result {
@@ -956,8 +988,9 @@ pub fn choose(
             };
             let e = distance(&smp.q, &ref_q);
             if unverified {
-                tried.push(format!("{nx}x{ny} not verified"));
-                break;
+                tried.push(format!("Q{k} {nx}x{ny} not verified"));
+                given_up.push(k);
+                continue;
             }
             if e <= half {
                 return Ok(Choice {
@@ -965,7 +998,7 @@ pub fn choose(
                     met: true,
                     law: "plane-strain",
                     elements: Some(nx),
-                    order: Some(2),
+                    order: Some(k),
                     thickness_elements: Some(ny),
                     unknowns: smp.unknowns,
                     model_error: 0.0,
@@ -974,13 +1007,13 @@ pub fn choose(
                     rule: RULE,
                     outcome: "ok: no beam law meets T, the strip does".into(),
                     result: smp.result,
-                    scene: runner.strip_variant(nx, ny),
+                    scene: runner.strip_variant(nx, ny, k),
                     law_errors,
                     runs: runner.runs,
                     seconds: start.elapsed().as_secs_f64(),
                 });
             }
-            tried.push(format!("{nx}x{ny} {e:.1e} off"));
+            tried.push(format!("Q{k} {nx}x{ny} {e:.1e} off"));
         }
         platen_strip_note = format!(
             "; nor does the plane-strain strip within T/2 ({})",
@@ -1016,7 +1049,7 @@ pub fn choose(
                     )
                 },
                 result: smp.result,
-                scene: runner.strip_variant(strip_levels[jj].0, strip_levels[jj].1),
+                scene: runner.strip_variant(strip_levels[jj].0, strip_levels[jj].1, 2),
                 law_errors,
                 runs: runner.runs,
                 seconds: start.elapsed().as_secs_f64(),
@@ -1130,9 +1163,10 @@ impl Choice {
     /// One line for the table format.
     pub fn line(&self) -> String {
         let res = match (self.elements, self.order) {
-            (Some(n), _) if self.thickness_elements.is_some() => format!(
-                "{n} x {} Q2 elements, {} unknowns",
+            (Some(n), k) if self.thickness_elements.is_some() => format!(
+                "{n} x {} Q{} elements, {} unknowns",
                 self.thickness_elements.unwrap_or(0),
+                k.unwrap_or(2),
                 self.unknowns
             ),
             (Some(n), Some(p)) => format!("{n} elements of order {p}, {} unknowns", self.unknowns),

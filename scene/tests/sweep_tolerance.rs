@@ -262,3 +262,50 @@ fn platen_column_uses_the_slab_closed_form() {
         );
     }
 }
+
+#[test]
+fn platen_column_tight_tolerance_is_met_by_the_q4_strip() {
+    // No beam law meets 1e-6 on the platen column's critical load (their model errors against
+    // the slab are 1e-5 and more at L/H = 5); the strip does, checked against the slab's closed
+    // form (the exact answer between platens). Measured against it (`softbeam run` of this
+    // scene with `--tolerance`): Q2 10 x 2 2.3e-4, Q4 3 x 2 2.3e-6, Q4 6 x 4 6.0e-9; Q2 20 x 4
+    // (between the two Q4 levels in unknowns) 4.6e-5 (`critical --model plane-strain`): so
+    // the cheapest level within T/2 is Q4 6 x 4.
+    let mut base = column(("platen", "platen"), "discrete");
+    sweep::set_key(&mut base, "beam.slenderness", toml::Value::Float(5.0)).unwrap();
+    let t = 1e-6;
+    let c = choose(&base, t, &small()).unwrap();
+    assert!(c.met, "{}", c.outcome);
+    assert_eq!(c.law, "plane-strain", "{}", c.line());
+    assert_eq!(
+        (c.elements, c.thickness_elements, c.order),
+        (Some(6), Some(4), Some(4)),
+        "{}",
+        c.line()
+    );
+    assert!(c.line().contains("Q4 elements"), "{}", c.line());
+    let slab = slab_critical(Support::Pinned, 5.0, 1).unwrap().load;
+    let p = load_of(&c.result);
+    assert!((p / slab - 1.0).abs() <= t / 2.0, "{p} vs {slab}");
+    assert!((c.discretisation_error - (p / slab - 1.0).abs()).abs() <= 1e-12);
+}
+
+#[test]
+fn platen_strip_levels_are_ordered_by_unknowns() {
+    use softbeam_scene::choose::platen_strip_levels;
+    for s in [2.0, 5.0, 10.0, 20.0] {
+        let levels = platen_strip_levels(s);
+        assert_eq!(levels.len(), 6);
+        let unknowns: Vec<usize> = levels
+            .iter()
+            .map(|&(nx, ny, k)| 2 * (k * nx + 1) * (k * ny + 1) + k * (k + 1) / 2 * nx * ny)
+            .collect();
+        assert!(unknowns.windows(2).all(|w| w[0] <= w[1]), "{s}: {levels:?}");
+        assert_eq!(levels.iter().filter(|l| l.2 == 4).count(), 3);
+        let m = (s.ceil() as usize).div_ceil(2);
+        assert!(
+            levels.contains(&(m, 2, 4)) && levels.contains(&(4 * m, 8, 4)),
+            "{levels:?}"
+        );
+    }
+}
