@@ -313,17 +313,18 @@ def test_example_script_runs(root):
 def test_keyboard_interrupt_stops_a_long_sweep_cleanly(root, tmp_path):
     # A sweep of 20000 discrete post-buckling paths runs for about half a minute on 2 cores
     # (2000 take 3.5 s, 2026-12-22); SIGINT after it started must raise KeyboardInterrupt
-    # promptly, with the finished rows in `.partial`. One CI run (stop 22) saw the sweep of
-    # 2000 finish normally after a SIGINT sent 1 s into it (not reproduced in 200 tries):
-    # a second SIGINT is sent if the first has not stopped it within 5 s, as a user would
-    # press Ctrl-C again, and the child reports how long it ran if it was never interrupted.
+    # within about a second, with the finished rows in `.partial`. The child installs Python's
+    # own SIGINT handler, as an interactive session has: a process started in the background
+    # by a non-interactive shell inherits SIGINT ignored, and Python then leaves it ignored
+    # (a CI run started with `&` failed that way, the sweep running to its end).
     import signal
     import sys
     import time
 
     script = tmp_path / "long.py"
     script.write_text(
-        "import sys, time, softbeam\n"
+        "import signal, sys, time, softbeam\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         f"scene = {str(root / 'examples' / 'pinned-post-buckling.toml')!r}\n"
         "print('start', flush=True)\n"
         "t0 = time.monotonic()\n"
@@ -341,19 +342,10 @@ def test_keyboard_interrupt_stops_a_long_sweep_cleanly(root, tmp_path):
     assert p.stdout.readline().strip() == "start"
     time.sleep(1.0)
     t0 = time.monotonic()
-    signals = 0
-    while signals < 3:
-        p.send_signal(signal.SIGINT)
-        signals += 1
-        try:
-            out, _ = p.communicate(timeout=5)
-            break
-        except subprocess.TimeoutExpired:
-            continue
-    else:
-        out, _ = p.communicate(timeout=60)
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=120)
     waited = time.monotonic() - t0
-    assert p.returncode == 0, f"exit {p.returncode} after {signals} SIGINT: {out}"
+    assert p.returncode == 0, f"exit {p.returncode}: {out}"
     assert out.startswith("interrupted")
     # The running chunk of points finishes first (each point is a path of ~2-10 ms); 30 s is a
     # generous bound on a loaded 2-core machine, below the half minute the sweep takes.
