@@ -444,9 +444,9 @@ fn factor_column<M: Madd>(
 /// `D_j -> L_{j+1,j} -> D_{j+1}` is a division and a multiply-add; column `j + 2` is updated
 /// from memory into registers too (it is the next step's column `j + 1`: storing it and
 /// reloading it shifted by one entry would stall the pivot chain on store-to-load
-/// forwarding); the other `KD - 2` columns are updated in memory, each as `KD` lanes (the multipliers padded with zeros past
-/// row `j + KD`: those entries get `x - 0 L_kj = x`), i.e. whole 4-wide vectors where `KD`
-/// is a multiple of 4. Each entry receives the same operations in the same order as in
+/// forwarding); the other `KD - 2` columns are updated in memory, each as `KD` lanes (the
+/// multipliers padded with zeros past row `j + KD`: those entries get `x - 0 L_kj = x`), i.e.
+/// whole 4-wide vectors where `KD` is a multiple of 4. Each entry receives the same operations in the same order as in
 /// [`factor_column`].
 #[allow(clippy::type_complexity)]
 #[inline(always)]

@@ -1065,15 +1065,35 @@ impl BeamDiscretisation {
     /// Strains at every Gauss point: `(X / L, strain)`.
     pub fn strains(&self, u: &[f64]) -> Vec<(f64, Strain)> {
         let mut out = Vec::with_capacity(self.ne * self.reference.nq);
+        self.for_each_strain(u, |x, e| {
+            out.push((x, e));
+            true
+        });
+        out
+    }
+
+    /// Calls `f(X / L, strain)` at every Gauss point in element order while it returns `true`;
+    /// `Some` of the point where it returned `false`.
+    #[inline(always)]
+    fn for_each_strain(
+        &self,
+        u: &[f64],
+        mut f: impl FnMut(f64, Strain) -> bool,
+    ) -> Option<(f64, Strain)> {
         for e in 0..self.ne {
             let (xa, h) = self.geometry(e);
             let d = self.gather(e, u);
             for g in 0..self.reference.nq {
-                let q = self.q_gauss(h, g, &d);
-                out.push((self.gauss_x(xa, h, g), self.strain_at(&q)));
+                let (x, strain) = (
+                    self.gauss_x(xa, h, g),
+                    self.strain_at(&self.q_gauss(h, g, &d)),
+                );
+                if !f(x, strain) {
+                    return Some((x, strain));
+                }
             }
         }
-        out
+        None
     }
 
     /// The first Gauss point, in element order, of state `u` where the law is not convex
@@ -1099,17 +1119,7 @@ impl BeamDiscretisation {
         law: &L,
         u: &[f64],
     ) -> Option<(f64, Strain)> {
-        for e in 0..self.ne {
-            let (xa, h) = self.geometry(e);
-            let d = self.gather(e, u);
-            for g in 0..self.reference.nq {
-                let strain = self.strain_at(&self.q_gauss(h, g, &d));
-                if !law.is_convex(&strain) {
-                    return Some((self.gauss_x(xa, h, g), strain));
-                }
-            }
-        }
-        None
+        self.for_each_strain(u, |_, e| law.is_convex(&e))
     }
 
     /// A force scale for convergence tests: the largest load entry at `p` (couples as `C / s`).

@@ -133,8 +133,8 @@ impl Work {
 pub(crate) type GaussLimit = (usize, LawLimit);
 
 /// Timoshenko element with `N` nodes (degree `N - 1`, `N - 1` Gauss points): returns the
-/// element energy and fills `wk.ge` (and the lower band of `wk.ke` if `tangent`, see [`Work`]) from the
-/// local dofs `d` (`3 N` of them).
+/// element energy and fills `wk.ge` (and the lower band of `wk.ke` if `tangent`, see
+/// [`Work`]) from the local dofs `d` (`3 N` of them).
 ///
 /// The columns of `B` for node `j` are `dN_j/dX e_0`, `dN_j/dX e_1`, `N_j e_2 + dN_j/dX e_3`;
 /// with `dN_j/dX = D_j / h` (`D_j` the tabulated `2 dN_j/dxi`) the `1/h` factors are folded
@@ -264,7 +264,8 @@ const HERMITE_DOF: [(usize, usize, usize); 8] = [
 /// the lower band of `wk.ke` if `tangent`, see [`Work`]) from the 8 local dofs `d`.
 ///
 /// Cost per Gauss point: the kinematics of [`kinematics::euler_bernoulli`] (one `sqrt`, ~150
-/// flops with its Hessians), one law evaluation, ~150 flops for `H`, ~260 for `B^T H B` (the full 8 x 8, which vectorises).
+/// flops with its Hessians), one law evaluation, ~150 flops for `H`, ~260 for `B^T H B` (the
+/// full 8 x 8, which vectorises).
 #[inline(always)]
 pub(crate) fn hermite<L: SectionLaw + ?Sized>(
     rf: &Reference,

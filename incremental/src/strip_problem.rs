@@ -56,12 +56,17 @@ pub const REFERENCE_ROUND_OFF: f64 = 1e-11;
 /// `(2 s, 2), (4 s, 4), (8 s, 8)` Q2 elements (along, across), `s = ceil(L/H)`: elements of
 /// aspect ratio 1/2 (before grading), each level the previous one halved.
 pub fn reference_levels(slenderness: f64) -> [(usize, usize); 3] {
-    let s = if slenderness.is_finite() && slenderness >= 1.0 {
+    let s = reference_scale(slenderness);
+    [(2 * s, 2), (4 * s, 4), (8 * s, 8)]
+}
+
+/// `s = ceil(L/H)` of [`reference_levels`] (1 for `L/H < 1` or not finite).
+pub fn reference_scale(slenderness: f64) -> usize {
+    if slenderness.is_finite() && slenderness >= 1.0 {
         slenderness.ceil() as usize
     } else {
         1
-    };
-    [(2 * s, 2), (4 * s, 4), (8 * s, 8)]
+    }
 }
 
 /// Discretisation error estimates of three nested strip levels from the distances of their

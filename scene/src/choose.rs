@@ -561,9 +561,9 @@ enum ExactCase {
 /// on the slab (docs/slab.md), so where Q2 needs its finest level Q4 meets the tolerance on a
 /// coarse one.
 pub fn platen_strip_levels(slenderness: f64) -> Vec<(usize, usize, usize)> {
-    let q2 = softbeam_incremental::strip_problem::reference_levels(slenderness);
-    let s = q2[0].0 / 2;
-    let m = s.div_ceil(2).max(1);
+    use softbeam_incremental::strip_problem::{reference_levels, reference_scale};
+    let q2 = reference_levels(slenderness);
+    let m = reference_scale(slenderness).div_ceil(2);
     let mut levels: Vec<(usize, usize, usize)> = q2.iter().map(|&(nx, ny)| (nx, ny, 2)).collect();
     levels.extend([(m, 2, 4), (2 * m, 4, 4), (4 * m, 8, 4)]);
     let unknowns = |&(nx, ny, k): &(usize, usize, usize)| {

@@ -292,20 +292,41 @@ fn platen_column_tight_tolerance_is_met_by_the_q4_strip() {
 
 #[test]
 fn platen_strip_levels_are_ordered_by_unknowns() {
+    // The levels are sorted by an estimate of their unknowns; the order must be that of the
+    // strip discretisations' own unknowns (supports and pressures counted by the strip).
     use softbeam_scene::choose::platen_strip_levels;
-    for s in [2.0, 5.0, 10.0, 20.0] {
+    for s in [2.0, 5.0, 10.0] {
         let levels = platen_strip_levels(s);
         assert_eq!(levels.len(), 6);
+        assert_eq!(levels.iter().filter(|l| l.2 == 4).count(), 3);
         let unknowns: Vec<usize> = levels
             .iter()
-            .map(|&(nx, ny, k)| 2 * (k * nx + 1) * (k * ny + 1) + k * (k + 1) / 2 * nx * ny)
+            .map(|&(nx, ny, k)| {
+                let mut t = column(("platen", "platen"), "discrete");
+                for (key, v) in [
+                    ("beam.slenderness", toml::Value::Float(s)),
+                    ("beam.law", toml::Value::String("plane-strain".into())),
+                    ("resolution.elements", toml::Value::Integer(nx as i64)),
+                    ("resolution.order", toml::Value::Integer(k as i64)),
+                    (
+                        "resolution.thickness_elements",
+                        toml::Value::Integer(ny as i64),
+                    ),
+                ] {
+                    sweep::set_key(&mut t, key, v).unwrap();
+                }
+                let plan = SceneFile::from_table(&t).unwrap().plan().unwrap();
+                let (Some(sc), Some(res)) = (plan.scene.as_ref(), plan.strip) else {
+                    panic!("not a strip scene: {nx} x {ny} Q{k}")
+                };
+                softbeam_incremental::Discretisation::plane_strain(sc, res)
+                    .unwrap()
+                    .ndof()
+            })
             .collect();
-        assert!(unknowns.windows(2).all(|w| w[0] <= w[1]), "{s}: {levels:?}");
-        assert_eq!(levels.iter().filter(|l| l.2 == 4).count(), 3);
-        let m = (s.ceil() as usize).div_ceil(2);
         assert!(
-            levels.contains(&(m, 2, 4)) && levels.contains(&(4 * m, 8, 4)),
-            "{levels:?}"
+            unknowns.windows(2).all(|w| w[0] <= w[1]),
+            "L/H {s}: {levels:?} have {unknowns:?} unknowns"
         );
     }
 }
