@@ -511,7 +511,12 @@ fn scan(
         stats: RefCell::new(stats),
         last_mode: RefCell::new(None),
     };
-    let linear = linear_result.as_ref().ok().map(|m| m[0].p);
+    // An unconverged estimate still gives the steps their scale.
+    let linear = match &linear_result {
+        Ok(m) => Some(m[0].p),
+        Err(LinearBucklingError::NotConverged { estimate, .. }) => *estimate,
+        Err(_) => None,
+    };
     let step0 = match (opts.initial_step, linear) {
         (Some(s), _) => s,
         (None, Some(l)) => l / 8.0,

@@ -243,6 +243,40 @@ fn linearised_buckling_agrees_with_the_finite_strain_load_for_slender_linear_bea
 }
 
 #[test]
+fn an_unmet_linearised_tolerance_is_an_error_that_keeps_the_estimate() {
+    // rtol 1e-15 is below the Ritz values' round-off floor (they jitter by ~1e-9 here), so
+    // the 500-sweep budget runs out: an error, not silently unconverged values, carrying
+    // the last sweep's first load, which agrees with the converged one to 1e-7 (their floor
+    // is ~1e-9).
+    let sc = Scene::column(
+        LawKind::Linear,
+        1000.0,
+        ColumnSupports::Pinned,
+        Resolution {
+            elements: 16,
+            order: 3,
+        },
+    );
+    let d = Discretisation::new(&sc).unwrap();
+    let converged = linear_buckling(&d, 1).unwrap();
+    match crate::linear_buckling::linear_buckling_to(&d, 1, 1e-15) {
+        Err(crate::linear_buckling::LinearBucklingError::NotConverged {
+            sweeps,
+            estimate: Some(p),
+            ..
+        }) => {
+            assert_eq!(sweeps, 500);
+            assert!(
+                (p / converged[0].p - 1.0).abs() < 1e-7,
+                "{p} vs {}",
+                converged[0].p
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
 fn a_newton_failure_on_the_fundamental_path_is_not_a_limit_point() {
     // One Newton iteration per load step cannot follow the pinned column's (fold-free,
     // uniformly compressed) fundamental path: a solver failure. The former code reported it as

@@ -33,6 +33,24 @@ pub enum LinearBucklingError {
     /// The loads cause no compression: no positive buckling load.
     #[error("the load pattern has no positive linearised buckling load")]
     NoBuckling,
+    /// The tangents at `+h` and `-h` have different sizes or bands (a discretisation whose
+    /// band depends on the state; none does).
+    #[error("the tangents of the pre-buckling state differ in size or band")]
+    Layout,
+    /// No Ritz value met the tolerance within the sweep budget.
+    #[error(
+        "subspace iteration: no linearised buckling load converged to rtol {rtol:e} in \
+         {sweeps} sweeps"
+    )]
+    NotConverged {
+        /// Sweeps done.
+        sweeps: usize,
+        /// The tolerance asked for.
+        rtol: f64,
+        /// The last sweep's smallest positive load, unconverged (what was computed: enough
+        /// for a load scale), if any.
+        estimate: Option<f64>,
+    },
 }
 
 /// A linearised buckling load and its mode.
@@ -61,13 +79,21 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// The `count` smallest positive linearised buckling loads of a scene.
+/// The `count` smallest positive linearised buckling loads of a scene (fewer when the sweep
+/// budget ran out with only the leading ones converged; none converged is
+/// [`LinearBucklingError::NotConverged`]).
 pub fn linear_buckling(
     d: &Discretisation,
     count: usize,
 ) -> Result<Vec<LinearBucklingMode>, LinearBucklingError> {
-    linear_buckling_to(d, count, 1e-11)
+    linear_buckling_to(d, count, LINEAR_BUCKLING_RTOL)
 }
+
+/// [`linear_buckling`]'s tolerance on the change of the loads between sweeps: above the
+/// round-off floor of the Ritz values (measured: they jitter by up to 6e-9 relative from
+/// sweep to sweep at `L/H = 1000`, linear law, 16 cubic elements, where `1e-11`, the former
+/// tolerance, was never met and the iteration ran its 500 sweeps).
+pub const LINEAR_BUCKLING_RTOL: f64 = 1e-8;
 
 /// [`linear_buckling`] to a relative tolerance `rtol` on the loads (the change of the Ritz
 /// values between sweeps); a loose `rtol` gives a cheap estimate (e.g. a load scale).
@@ -94,25 +120,22 @@ pub fn linear_buckling_to(
     let um: Vec<f64> = u1.iter().map(|v| -h * v).collect();
     let kp = tangent(d, &up, h)?;
     let km = tangent(d, &um, -h)?;
-    // -KG x = -(kp - km) x / (2h)
-    let neg_kg = |x: &[f64]| -> Vec<f64> {
-        let a = kp.mul_vec(x);
-        let b = km.mul_vec(x);
-        a.iter()
-            .zip(&b)
-            .map(|(a, b)| -(a - b) / (2.0 * h))
-            .collect()
-    };
+    // -KG = -(kp - km) / (2h), formed once (one band product per application).
+    let neg_kg_band = kp
+        .scaled_difference(&km, -1.0 / (2.0 * h))
+        .ok_or(LinearBucklingError::Layout)?;
+    let neg_kg = |x: &[f64]| -> Vec<f64> { neg_kg_band.mul_vec(x) };
     // Subspace iteration converges to the largest |mu + c|. The wanted buckling loads are the
     // largest positive mu, but -KG is indefinite (the finite-strain laws stiffen in
     // compression), so large negative mu can dominate: a first pass with c = 0 finds the most
     // negative Ritz value mu_min and, if it competes, a second pass shifts by c = 1.5 |mu_min|.
     let m = (count + 4).min(n);
-    let symmetric = |shift: f64| -> Result<(Vec<f64>, Vec<Vec<f64>>), LinearBucklingError> {
+    let symmetric = |shift: f64| -> Result<Ritz, LinearBucklingError> {
         let mut x: Vec<Vec<f64>> = (0..m).map(|j| start_vector(n, j)).collect();
         let mut mus = vec![0.0; m];
+        let mut track = Convergence::new(count.min(m), rtol);
         let k0_inner = |a: &[f64], b: &[f64]| dot(a, &k0.mul_vec(b));
-        for sweep in 0..500 {
+        for sweep in 0..SYMMETRIC_SWEEPS {
             let mut y = shifted_images(&f0, &neg_kg, &x, shift)?;
             // K0-orthonormalise (twice); a vector that vanishes (a direction -KG does not see) is
             // replaced by a fresh one, so the Ritz basis keeps full rank.
@@ -153,13 +176,13 @@ pub fn linear_buckling_to(
                 .iter()
                 .map(|&k| combine(&y, |r| eig.eigenvectors[(r, k)]))
                 .collect();
-            let done = converged(&new_mus, &mus, count.min(m), rtol);
+            track.update(&new_mus, &mus, &vec![true; m]);
             mus = new_mus;
-            if done && sweep > 2 {
-                break;
+            if track.all() && sweep > 2 {
+                return Ok((mus, x, count.min(m)));
             }
         }
-        Ok((mus, x))
+        Ok((mus, x, track.prefix()))
     };
     let constrained = d.constraint_count() > 0;
     let run = |shift: f64| {
@@ -169,17 +192,31 @@ pub fn linear_buckling_to(
             symmetric(shift)
         }
     };
-    let (mut mus, mut x) = run(0.0)?;
+    let (mut mus, mut x, mut done) = run(0.0)?;
     let mu_min = mus.iter().cloned().fold(f64::INFINITY, f64::min);
     let mu_pos = mus.iter().cloned().fold(0.0f64, f64::max);
     if mu_min < 0.0 && (mus.iter().filter(|&&v| v > 0.0).count() < count || -mu_min > 0.5 * mu_pos)
     {
-        (mus, x) = run(1.5 * (-mu_min))?;
+        (mus, x, done) = run(1.5 * (-mu_min))?;
+    }
+    if done == 0 {
+        return Err(LinearBucklingError::NotConverged {
+            sweeps: if constrained {
+                UNSYMMETRIC_SWEEPS
+            } else {
+                SYMMETRIC_SWEEPS
+            },
+            rtol,
+            estimate: mus
+                .iter()
+                .find(|mu| mu.is_finite() && **mu > 0.0)
+                .map(|mu| 1.0 / mu),
+        });
     }
     let out: Vec<LinearBucklingMode> = mus
         .iter()
         .zip(&x)
-        .take(count)
+        .take(done)
         .filter(|(mu, _)| **mu > 0.0)
         .map(|(mu, v)| {
             let nrm = dot(v, v).sqrt();
@@ -204,7 +241,8 @@ pub fn linear_buckling_to(
 /// Ritz vector is the null vector of `H - lambda I` (smallest singular vector). The physical
 /// eigenvalues are real; a complex pair among the wanted ones is not converged yet. Cost per
 /// sweep: `m` banded solves and two band products each, plus `O(m^3)`.
-/// Returns `(mu, vectors)`, `mu` in decreasing order (unshifted).
+/// Returns `(mu, vectors, converged)`, `mu` in decreasing order (unshifted), `converged`
+/// the number of leading values that met `rtol` (`count` unless the budget ran out).
 fn run_unsymmetric(
     f0: &Factor,
     neg_kg: &dyn Fn(&[f64]) -> Vec<f64>,
@@ -213,7 +251,7 @@ fn run_unsymmetric(
     count: usize,
     rtol: f64,
     shift: f64,
-) -> Result<(Vec<f64>, Vec<Vec<f64>>), LinearBucklingError> {
+) -> Result<Ritz, LinearBucklingError> {
     let orthonormalise = |v: &mut Vec<Vec<f64>>, sweep: usize| {
         for j in 0..v.len() {
             for _ in 0..2 {
@@ -240,7 +278,8 @@ fn run_unsymmetric(
     let mut mus = vec![0.0; m];
     // The last sweep's Ritz images `Y s_i`, one per Ritz value (not orthogonalised: the modes).
     let mut ritz: Vec<Vec<f64>> = Vec::new();
-    for sweep in 0..500 {
+    let mut track = Convergence::new(count.min(m), rtol);
+    for sweep in 0..UNSYMMETRIC_SWEEPS {
         let y = shifted_images(f0, neg_kg, &x, shift)?;
         let h = DMatrix::from_fn(m, m, |i, j| dot(&x[i], &y[j]));
         let ev = h.complex_eigenvalues();
@@ -276,17 +315,17 @@ fn run_unsymmetric(
         orthonormalise(&mut next, sweep + 1);
         x = next;
         let new_mus: Vec<f64> = lams.iter().map(|l| l.0 - shift).collect();
-        let real = lams
+        let real: Vec<bool> = lams
             .iter()
-            .take(count.min(m))
-            .all(|l| l.1.abs() <= 1e-8 * scale.max(1e-300));
-        let done = real && converged(&new_mus, &mus, count.min(m), rtol);
+            .map(|l| l.1.abs() <= 1e-8 * scale.max(1e-300))
+            .collect();
+        track.update(&new_mus, &mus, &real);
         mus = new_mus;
-        if done && sweep > 2 {
-            break;
+        if track.all() && sweep > 2 {
+            return Ok((mus, ritz, count.min(m)));
         }
     }
-    Ok((mus, ritz))
+    Ok((mus, ritz, track.prefix()))
 }
 
 /// The `j`-th deterministic start vector of the subspace (length `n`).
@@ -334,7 +373,50 @@ fn combine(y: &[Vec<f64>], w: impl Fn(usize) -> f64) -> Vec<f64> {
     v
 }
 
-/// Whether the first `count` Ritz values changed by at most `rtol` (relative) in a sweep.
-fn converged(new: &[f64], old: &[f64], count: usize, rtol: f64) -> bool {
-    (0..count).all(|i| (new[i] - old[i]).abs() <= rtol * new[i].abs().max(1e-300))
+/// Ritz values, their vectors and how many leading values converged.
+type Ritz = (Vec<f64>, Vec<Vec<f64>>, usize);
+
+/// Sweep budget of the symmetric iteration (the beams): the most any test needed was 193
+/// (rtol `1e-4`).
+const SYMMETRIC_SWEEPS: usize = 500;
+
+/// Sweep budget of the unsymmetric iteration (the strip): the most any test needed was 154
+/// (rtol `1e-4`). Where the second value does not converge (Q2 between platens at
+/// `L/H = 3`, 12 x 16 elements, two modes: it wanders between 0.28 and 0.64 over 500
+/// sweeps while the first is at 2.2768406 from sweep 25 on; the spectrum there is crowded
+/// by the elements' spurious modes) the budget bounds the cost: 500 sweeps took 5 s.
+const UNSYMMETRIC_SWEEPS: usize = 250;
+
+/// Per Ritz value: how many sweeps in a row it changed by at most `rtol` (relative) and was
+/// real.
+struct Convergence {
+    steady: Vec<usize>,
+    rtol: f64,
+}
+
+impl Convergence {
+    fn new(count: usize, rtol: f64) -> Self {
+        Self {
+            steady: vec![0; count],
+            rtol,
+        }
+    }
+
+    fn update(&mut self, new: &[f64], old: &[f64], real: &[bool]) {
+        for (i, s) in self.steady.iter_mut().enumerate() {
+            let ok = real[i] && (new[i] - old[i]).abs() <= self.rtol * new[i].abs().max(1e-300);
+            *s = if ok { *s + 1 } else { 0 };
+        }
+    }
+
+    /// Every wanted value met the tolerance in the last sweep (the stopping test).
+    fn all(&self) -> bool {
+        self.steady.iter().all(|&s| s >= 1)
+    }
+
+    /// The leading values that met it in each of the last two sweeps (a value that wanders
+    /// can meet it once by chance).
+    fn prefix(&self) -> usize {
+        self.steady.iter().take_while(|&&s| s >= 2).count()
+    }
 }

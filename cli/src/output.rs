@@ -29,8 +29,11 @@ pub fn table(r: &Record) -> String {
     ) + &format!(
         "method           {}{}\n",
         r.method,
-        r.elements
-            .map_or_else(String::new, |n| format!(" ({n} elements)"))
+        match (r.elements, r.thickness_elements) {
+            (Some(n), Some(ny)) => format!(" ({n} x {ny} elements, along x across)"),
+            (Some(n), None) => format!(" ({n} elements)"),
+            _ => String::new(),
+        }
     )
 }
 

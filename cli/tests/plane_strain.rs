@@ -223,6 +223,8 @@ fn a_strip_critical_load_past_the_elements_spurious_onset_is_not_verified() {
             "discrete",
             "--elements",
             "20",
+            "--thickness-elements",
+            "4",
             "--format",
             "csv",
         ]);
@@ -234,6 +236,78 @@ fn a_strip_critical_load_past_the_elements_spurious_onset_is_not_verified() {
     let last = m3.lines().last().unwrap();
     assert!(last.contains("NOT verified: mode 3 at strain 0.23"), "{m3}");
     assert!(!last.contains(",ok,"), "{m3}");
+}
+
+#[test]
+fn the_default_mesh_is_refined_across_the_thickness_past_the_spurious_onset() {
+    // The same column without --thickness-elements: 20 x 4 finds the spurious point at strain
+    // 0.236 (past the square Q2 elements' onset 0.2275), so the search is repeated on 20 x 8
+    // (aspect 2, onset 0.3175), which finds the slab's mode 3 (strain 0.280) to -1.8e-5
+    // (measured). Tolerance 1e-4: the strip's default accuracy (issue 10) on a mesh whose
+    // mode-1 error is 1.1e-5; the spurious point is 25% off, so it cannot pass.
+    let v: serde_json::Value = serde_json::from_str(&ok_stdout(&[
+        "critical",
+        "--model",
+        "plane-strain",
+        "--bc",
+        "pinned",
+        "--slenderness",
+        "5",
+        "--mode",
+        "3",
+        "--format",
+        "json",
+    ]))
+    .unwrap();
+    assert_eq!(v["outcome"], "ok", "{v}");
+    assert_eq!(v["elements"], 20, "{v}");
+    assert_eq!(v["thickness_elements"], 8, "{v}");
+    let err = v["error_vs_slab"].as_f64().unwrap();
+    assert!(err.abs() < 1e-4, "{err}");
+    // The table names the mesh.
+    let t = ok_stdout(&[
+        "critical",
+        "--model",
+        "plane-strain",
+        "--bc",
+        "pinned",
+        "--slenderness",
+        "5",
+        "--mode",
+        "1",
+    ]);
+    assert!(t.contains("(20 x 4 elements, along x across)"), "{t}");
+}
+
+#[test]
+fn the_refinement_stops_at_its_cap_and_names_the_meshes_tried() {
+    // L/H = 2, mode 2 on 6 elements along: 6 x 4 and 6 x 8 find points past their onsets
+    // (0.2275 at aspect 1.33, 0.3175 at 2.67), 6 x 16 (aspect 5.33, onset 0.3725) finds the
+    // slab's mode (strain 0.418, +0.16% measured) but past its onset; 6 x 32 would exceed
+    // the cap of 16 across: NOT verified, with the three meshes.
+    let v: serde_json::Value = serde_json::from_str(&ok_stdout(&[
+        "critical",
+        "--model",
+        "plane-strain",
+        "--bc",
+        "pinned",
+        "--slenderness",
+        "2",
+        "--mode",
+        "2",
+        "--elements",
+        "6",
+        "--format",
+        "json",
+    ]))
+    .unwrap();
+    let outcome = v["outcome"].as_str().unwrap();
+    assert!(outcome.starts_with("NOT verified: mode 2"), "{outcome}");
+    assert!(
+        outcome.contains("meshes tried (along x across): 6 x 4, 6 x 8, 6 x 16;"),
+        "{outcome}"
+    );
+    assert_eq!(v["thickness_elements"], 16, "{v}");
 }
 
 #[test]
@@ -340,6 +414,8 @@ fn a_q4_spurious_mode_is_not_verified_although_its_stretch_is_mild() {
         "4",
         "--elements",
         "6",
+        "--thickness-elements",
+        "4",
         "--format",
         "json",
     ]);

@@ -11,6 +11,9 @@
 
 use thiserror::Error;
 
+/// Rows summed together by [`BandMatrix::mul_vec`].
+pub const MUL_VEC_ROWS: usize = 8;
+
 /// A symmetric matrix stored by its lower band: entry `(i, j)` with `j <= i <= j + kd`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMatrix {
@@ -87,13 +90,61 @@ impl BandMatrix {
         &mut self.data[j * w..(j + 1) * w]
     }
 
-    /// `y = K x`.
+    /// `c (A - B)` entry by entry (`A = self`), or `None` unless `A` and `B` have the same size
+    /// and band. Cost `n (kd + 1)`.
+    pub fn scaled_difference(&self, b: &BandMatrix, c: f64) -> Option<BandMatrix> {
+        (self.n == b.n && self.kd == b.kd).then(|| BandMatrix {
+            n: self.n,
+            kd: self.kd,
+            data: self
+                .data
+                .iter()
+                .zip(&b.data)
+                .map(|(x, y)| c * (x - y))
+                .collect(),
+        })
+    }
+
+    /// `y = K x`, column by column: column `j` adds `K_ij x_j` to `y_i` for `i > j` and then
+    /// sums row `j`'s diagonal and upper part onto `y_j` in increasing order. The sums of
+    /// [`MUL_VEC_ROWS`] consecutive columns are interleaved (each still in its own order, so
+    /// the bits are those of one column at a time): one row's sum is a chain of dependent
+    /// additions, bound by their latency. Cost `2 n (2 kd + 1)` flops.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
-        let mut y = vec![0.0; self.n];
-        for j in 0..self.n {
-            let base = j * (self.kd + 1);
+        const R: usize = MUL_VEC_ROWS;
+        let (n, kd, w) = (self.n, self.kd, self.kd + 1);
+        let mut y = vec![0.0; n];
+        let mut j = 0;
+        // Groups whose rows' bands end inside the matrix.
+        while j + R - 1 + kd < n {
+            // The lower parts first: row j + r's sum needs column j + r - 1's contribution.
+            for r in 0..R {
+                let col = &self.data[(j + r) * w + 1..(j + r + 1) * w];
+                let xj = x[j + r];
+                for (yi, a) in y[j + r + 1..j + r + 1 + kd].iter_mut().zip(col) {
+                    *yi += a * xj;
+                }
+            }
+            let mut acc = [0.0f64; R];
+            for (r, a) in acc.iter_mut().enumerate() {
+                *a = y[j + r] + self.data[(j + r) * w] * x[j + r];
+            }
+            // Each row's upper part: column j + r's entries 1..=kd against x[j + r + 1..].
+            let c: [&[f64]; R] =
+                std::array::from_fn(|r| &self.data[(j + r) * w + 1..(j + r) * w + 1 + kd]);
+            let xs: [&[f64]; R] = std::array::from_fn(|r| &x[j + r + 1..j + r + 1 + kd]);
+            for d in 0..kd {
+                for r in 0..R {
+                    acc[r] += c[r][d] * xs[r][d];
+                }
+            }
+            y[j..j + R].copy_from_slice(&acc);
+            j += R;
+        }
+        for j in j..n {
+            let base = j * w;
             y[j] += self.data[base] * x[j];
-            for d in 1..=self.kd.min(self.n - 1 - j) {
+            for d in 1..=kd.min(n - 1 - j) {
                 let a = self.data[base + d];
                 y[j + d] += a * x[j];
                 y[j] += a * x[j + d];
@@ -1173,6 +1224,53 @@ mod tests {
             indefinite_checked >= 10,
             "only {indefinite_checked} indefinite cases"
         );
+    }
+
+    /// The column-by-column product `mul_vec` computed before it summed rows together.
+    fn column_product(k: &BandMatrix, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; k.n];
+        for j in 0..k.n {
+            let base = j * (k.kd + 1);
+            y[j] += k.data[base] * x[j];
+            for d in 1..=k.kd.min(k.n - 1 - j) {
+                let a = k.data[base + d];
+                y[j + d] += a * x[j];
+                y[j] += a * x[j + d];
+            }
+        }
+        y
+    }
+
+    #[test]
+    fn row_product_equals_the_column_product_bit_for_bit() {
+        // Sizes below, at and off multiples of the rows summed together, bands from diagonal
+        // to full, entries and x of mixed signs and magnitudes (cancellation shows any change
+        // of order), zeros and a negative zero included.
+        let mut rng = Rng(11);
+        for (n, kd) in [
+            (1, 0),
+            (3, 2),
+            (4, 1),
+            (5, 2),
+            (8, 7),
+            (40, 8),
+            (37, 11),
+            (300, 139),
+        ] {
+            let k = random_band(n, kd, false, 0.0, &mut rng);
+            let mut x: Vec<f64> = (0..n)
+                .map(|i| ((i as f64 * 0.37).sin() - 0.2) * 10f64.powi((i % 7) as i32 - 3))
+                .collect();
+            x[0] = -0.0;
+            if n > 2 {
+                x[2] = 0.0;
+            }
+            let y = k.mul_vec(&x);
+            let z = column_product(&k, &x);
+            for (i, (a, b)) in y.iter().zip(&z).enumerate() {
+                assert_eq!(a.to_bits(), b.to_bits(), "n {n} kd {kd} row {i}");
+            }
+        }
     }
 
     #[test]

@@ -102,8 +102,12 @@ pub struct Record {
     pub outcome: String,
     /// `analytic` or `discrete`.
     pub method: &'static str,
-    /// Number of elements (`None` for the closed form).
+    /// Number of elements (`None` for the closed form); along the axis for the strip.
     pub elements: Option<usize>,
+    /// The strip's elements across the thickness (`None` for the beams and the closed forms):
+    /// the mesh the result was computed on, after any refinement of
+    /// [`evaluate_discrete`]'s default mesh.
+    pub thickness_elements: Option<usize>,
 }
 
 /// The closed-form sweep's row (the columns of `softbeam sweep --model ...`).
@@ -167,6 +171,7 @@ pub fn evaluate(model: Model, bc: Support, slenderness: f64, mode: u32) -> Recor
                 outcome: "the plane-strain strip has no closed form: use --method discrete".into(),
                 method: "analytic",
                 elements: None,
+                thickness_elements: None,
             }
         }
     };
@@ -202,6 +207,7 @@ pub fn evaluate(model: Model, bc: Support, slenderness: f64, mode: u32) -> Recor
         outcome,
         method: "analytic",
         elements: None,
+        thickness_elements: None,
     }
 }
 
@@ -252,15 +258,82 @@ pub fn evaluate_discrete(
             ))
         }
         Model::PlaneStrain => {
-            let ny = softbeam_incremental::StripResolution::default().thickness_elements;
-            return evaluate_plane_strain(bc, slenderness, mode, resolution, ny);
+            return evaluate_plane_strain_refining(bc, slenderness, mode, resolution)
         }
         Model::Law(k) => k,
     };
     let scene = Scene::column(kind, slenderness, bc, resolution);
     let d = Discretisation::new(&scene)
         .map_err(|e| DiscreteError::Input(format!("--elements/--order: {e}")))?;
-    discrete_record(model, &d, bc, slenderness, mode, resolution)
+    discrete_record(model, &d, bc, slenderness, mode, resolution).map(|(r, _)| r)
+}
+
+/// The most elements across the thickness that [`evaluate_plane_strain_refining`] goes to:
+/// from the default 4, two doublings, to elements 4 times as long as thick on the default
+/// mesh (`4 L/H` along; Q2 onset 0.3725). A third doubling (onset past 0.45) would cost about
+/// 8 times the second (measured at `L/H = 5`, mode 3, 20 elements along: 0.40 s, 1.8 s and
+/// 16 s on 4, 8 and 16 across).
+pub const MAX_REFINED_THICKNESS_ELEMENTS: usize = 16;
+const _: () = assert!(MAX_REFINED_THICKNESS_ELEMENTS <= softbeam_incremental::strip::MAX_ACROSS);
+
+/// The strip column's critical load on the default mesh across the thickness
+/// ([`softbeam_incremental::StripResolution::default`], 4 elements), refined when needed.
+///
+/// A point found past the mesh's spurious onset ([`strip_critical_note`]) can be the
+/// elements' own compressed-element instability. Those come before the strip's own mode, so
+/// the strip's point lies at a strain `e' >= e`, the found one's, and only a mesh whose
+/// onset exceeds `e` can verify it. The elements across the thickness are doubled until the
+/// mesh's onset exceeds `e` (elements longer along the axis than thick push it back: Q2
+/// 0.2275 at aspect 1, 0.3175 at 2, 0.3725 at 4; the mesh is uniform, aspect
+/// `(L/nx)/(H/ny)`), and the search is repeated, while the mesh stays within
+/// [`MAX_REFINED_THICKNESS_ELEMENTS`] and the strip's limits. Otherwise the point stays NOT
+/// verified, with the meshes tried. The record names the mesh it was computed on
+/// (`thickness_elements`). E.g. pinned, `L/H = 5`, mode 3: 20 x 4 finds the spurious point
+/// at strain 0.236 (-24.6% against the slab), 20 x 8 the slab's to -1.8e-5.
+pub fn evaluate_plane_strain_refining(
+    bc: Support,
+    slenderness: f64,
+    mode: u32,
+    resolution: Resolution,
+) -> Result<Record, DiscreteError> {
+    let nx = resolution.elements;
+    let fits = |ny: usize| {
+        // (MAX_REFINED_THICKNESS_ELEMENTS is below the strip's MAX_ACROSS.)
+        ny <= MAX_REFINED_THICKNESS_ELEMENTS
+            && nx.saturating_mul(ny) <= softbeam_incremental::strip::max_elements(resolution.order)
+    };
+    let onset = |ny: usize| {
+        softbeam_incremental::strip::spurious_onset_strain(
+            resolution.order,
+            slenderness * ny as f64 / nx as f64,
+        )
+    };
+    let mut ny = softbeam_incremental::StripResolution::default().thickness_elements;
+    let mut tried = Vec::new();
+    loop {
+        let (mut record, past_onset) = plane_strain_record(bc, slenderness, mode, resolution, ny)?;
+        let found = record.critical_strain.unwrap_or(f64::INFINITY);
+        let mut next = 2 * ny;
+        while fits(next) && onset(next) <= found {
+            next *= 2;
+        }
+        if !past_onset || !fits(next) {
+            if past_onset {
+                tried.push(format!("{nx} x {ny}"));
+                record.outcome = format!(
+                    "{}; meshes tried (along x across): {}; a finer one across the thickness \
+                     with an onset past {found:.4} would exceed {} x {}",
+                    record.outcome,
+                    tried.join(", "),
+                    nx,
+                    MAX_REFINED_THICKNESS_ELEMENTS
+                );
+            }
+            return Ok(record);
+        }
+        tried.push(format!("{nx} x {ny}"));
+        ny = next;
+    }
 }
 
 /// The outcome of a critical point at mid-span stretch `a` of a discretisation whose own
@@ -286,7 +359,8 @@ pub fn strip_critical_note(mode: usize, a: f64, onset: Option<f64>) -> Option<St
 /// platens (the slab's own boundary conditions), `clamped` = bonded to two plates, the one at
 /// `X = L` moving axially, `cantilever` = bonded at `X = 0`, free at `X = L` under a uniform
 /// compressive dead traction; `thickness_elements` across the thickness (`resolution.order`
-/// is the element degree, 2..=4).
+/// is the element degree, 2..=4), on exactly that mesh (a point past its spurious onset is
+/// NOT verified; [`evaluate_plane_strain_refining`] refines instead).
 pub fn evaluate_plane_strain(
     bc: Support,
     slenderness: f64,
@@ -294,6 +368,18 @@ pub fn evaluate_plane_strain(
     resolution: Resolution,
     thickness_elements: usize,
 ) -> Result<Record, DiscreteError> {
+    plane_strain_record(bc, slenderness, mode, resolution, thickness_elements).map(|(r, _)| r)
+}
+
+/// [`evaluate_plane_strain`]'s record and whether its point lies past the mesh's spurious
+/// onset.
+fn plane_strain_record(
+    bc: Support,
+    slenderness: f64,
+    mode: u32,
+    resolution: Resolution,
+    thickness_elements: usize,
+) -> Result<(Record, bool), DiscreteError> {
     use softbeam_incremental::{End, Load, LoadKind, StripResolution, Support as EndSupport};
     let (left, right) = match bc {
         Support::Pinned => (EndSupport::Platen, EndSupport::Platen),
@@ -320,11 +406,15 @@ pub fn evaluate_plane_strain(
             "--elements/--order/--thickness-elements/--slenderness: {e}"
         ))
     })?;
-    discrete_record(Model::PlaneStrain, &d, bc, slenderness, mode, resolution)
+    let (mut r, past_onset) =
+        discrete_record(Model::PlaneStrain, &d, bc, slenderness, mode, resolution)?;
+    r.thickness_elements = Some(thickness_elements);
+    Ok((r, past_onset))
 }
 
 /// The record of the `mode`-th discrete critical load of `d` (a scan that ends without the
-/// mode is an outcome in the scan's words; a solver failure is [`DiscreteError::Solver`]).
+/// mode is an outcome in the scan's words; a solver failure is [`DiscreteError::Solver`]),
+/// and whether its point lies past `d`'s spurious onset ([`strip_critical_note`]).
 fn discrete_record(
     model: Model,
     d: &Discretisation,
@@ -332,8 +422,9 @@ fn discrete_record(
     slenderness: f64,
     mode: u32,
     resolution: Resolution,
-) -> Result<Record, DiscreteError> {
+) -> Result<(Record, bool), DiscreteError> {
     let finite = |x: f64| x.is_finite().then_some(x);
+    let mut past_onset = false;
     let (stretch, strain, load, outcome) =
         match critical_points(d, mode as usize, &CriticalOptions::default()) {
             Ok(r) => match r.points.get(mode as usize - 1) {
@@ -346,12 +437,17 @@ fn discrete_record(
                         finite(c.stretch_mid),
                         finite(c.strain_mid),
                         finite(c.p),
-                        strip_critical_note(
+                        match strip_critical_note(
                             mode as usize,
                             c.stretch_mid,
                             d.spurious_onset_strain(),
-                        )
-                        .unwrap_or_else(|| "ok".to_string()),
+                        ) {
+                            Some(note) => {
+                                past_onset = true;
+                                note
+                            }
+                            None => "ok".to_string(),
+                        },
                     ),
                 },
                 None => {
@@ -381,17 +477,21 @@ fn discrete_record(
             .filter(|s| s.load.is_normal())
             .and_then(|s| finite(p / s.load - 1.0))
     });
-    Ok(Record {
-        model: model.to_string(),
-        bc: bc.to_string(),
-        mode,
-        slenderness,
-        critical_stretch: stretch,
-        critical_load: load,
-        critical_strain: strain,
-        error_vs_slab,
-        outcome,
-        method: "discrete",
-        elements: Some(resolution.elements),
-    })
+    Ok((
+        Record {
+            model: model.to_string(),
+            bc: bc.to_string(),
+            mode,
+            slenderness,
+            critical_stretch: stretch,
+            critical_load: load,
+            critical_strain: strain,
+            error_vs_slab,
+            outcome,
+            method: "discrete",
+            elements: Some(resolution.elements),
+            thickness_elements: None,
+        },
+        past_onset,
+    ))
 }

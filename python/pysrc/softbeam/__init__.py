@@ -60,7 +60,9 @@ def critical(
     ``clamped`` or ``cantilever``; ``slenderness`` = L/H; ``method``: ``analytic`` (closed form,
     microseconds) or ``discrete`` (the discretised column, ``elements`` of degree ``order``).
     ``model="plane-strain"`` is the 2-D strip (always discrete; ``order`` 2..4 is its element
-    degree, ``thickness_elements`` its elements across, default 4).
+    degree, ``thickness_elements`` its elements across; without it the search starts on 4
+    and doubles them, up to 16, while the point found lies past the mesh's spurious onset; the
+    result's ``thickness_elements`` names the mesh used).
     ``critical_load`` is P/(mu B H) (compression positive), ``error_vs_slab`` = P/P_slab - 1.
     """
     return _softbeam.critical(
