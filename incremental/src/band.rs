@@ -14,6 +14,13 @@ use thiserror::Error;
 /// Rows summed together by [`BandMatrix::mul_vec`].
 pub const MUL_VEC_ROWS: usize = 8;
 
+/// The narrowest band whose product [`BandMatrix::mul_vec`] sums rows together: below it one
+/// column at a time is faster. Measured with `band_profile 200 4000 [kd]` (n = 1200; the
+/// third figure n = 2160), one column at a time / in groups of 8: kd = 8 (the beams' band)
+/// 13.5 / 15.1 us, kd = 16 25.2 / 16.8 us, 32 49.2 / 23.7 us, 64 101 / 42 us, 139 (the
+/// strip's, 16 Q2 elements across) 378 / 164 us.
+pub const MUL_VEC_MIN_KD: usize = 12;
+
 /// A symmetric matrix stored by its lower band: entry `(i, j)` with `j <= i <= j + kd`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMatrix {
@@ -109,14 +116,15 @@ impl BandMatrix {
     /// sums row `j`'s diagonal and upper part onto `y_j` in increasing order. The sums of
     /// [`MUL_VEC_ROWS`] consecutive columns are interleaved (each still in its own order, so
     /// the bits are those of one column at a time): one row's sum is a chain of dependent
-    /// additions, bound by their latency. Cost `2 n (2 kd + 1)` flops.
+    /// additions, bound by their latency (bands of at least [`MUL_VEC_MIN_KD`]). Cost
+    /// `2 n (2 kd + 1)` flops.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         const R: usize = MUL_VEC_ROWS;
         let (n, kd, w) = (self.n, self.kd, self.kd + 1);
         let mut y = vec![0.0; n];
         let mut j = 0;
         // Groups whose rows' bands end inside the matrix.
-        while j + R - 1 + kd < n {
+        while kd >= MUL_VEC_MIN_KD && j + R - 1 + kd < n {
             // The lower parts first: row j + r's sum needs column j + r - 1's contribution.
             for r in 0..R {
                 let col = &self.data[(j + r) * w + 1..(j + r + 1) * w];
@@ -1244,7 +1252,7 @@ mod tests {
     #[test]
     fn row_product_equals_the_column_product_bit_for_bit() {
         // Sizes below, at and off multiples of the rows summed together, bands from diagonal
-        // to full, entries and x of mixed signs and magnitudes (cancellation shows any change
+        // to full, below and above MUL_VEC_MIN_KD, entries and x of mixed signs and magnitudes (cancellation shows any change
         // of order), zeros and a negative zero included.
         let mut rng = Rng(11);
         for (n, kd) in [
@@ -1255,6 +1263,8 @@ mod tests {
             (8, 7),
             (40, 8),
             (37, 11),
+            (100, 12),
+            (61, 20),
             (300, 139),
         ] {
             let k = random_band(n, kd, false, 0.0, &mut rng);
