@@ -221,11 +221,9 @@ fn greenhill_self_weight_column() {
     assert_eq!(r.points[0].kind, CriticalKind::Bifurcation);
 }
 
-#[test]
-fn linearised_buckling_agrees_with_the_finite_strain_load_for_slender_linear_beams() {
-    // For the linear law at L/H = 1000 pre-buckling deformation is O(P/EA) = O(1e-6): the
-    // linearised and the finite-strain critical loads agree to that order.
-    let sc = Scene::column(
+/// The pinned linear-law column at `L/H = 1000` on 16 cubic elements.
+fn slender_linear_column() -> Discretisation {
+    Discretisation::new(&Scene::column(
         LawKind::Linear,
         1000.0,
         ColumnSupports::Pinned,
@@ -233,8 +231,15 @@ fn linearised_buckling_agrees_with_the_finite_strain_load_for_slender_linear_bea
             elements: 16,
             order: 3,
         },
-    );
-    let d = Discretisation::new(&sc).unwrap();
+    ))
+    .unwrap()
+}
+
+#[test]
+fn linearised_buckling_agrees_with_the_finite_strain_load_for_slender_linear_beams() {
+    // For the linear law at L/H = 1000 pre-buckling deformation is O(P/EA) = O(1e-6): the
+    // linearised and the finite-strain critical loads agree to that order.
+    let d = slender_linear_column();
     let lin = linear_buckling(&d, 2).unwrap();
     let fin = critical_points(&d, 2, &CriticalOptions::default()).unwrap();
     for (l, f) in lin.iter().zip(&fin.points) {
@@ -246,18 +251,9 @@ fn linearised_buckling_agrees_with_the_finite_strain_load_for_slender_linear_bea
 fn an_unmet_linearised_tolerance_is_an_error_that_keeps_the_estimate() {
     // rtol 1e-15 is below the Ritz values' round-off floor (they jitter by ~1e-9 here), so
     // the 500-sweep budget runs out: an error, not silently unconverged values, carrying
-    // the last sweep's first load, which agrees with the converged one to 1e-7 (their floor
-    // is ~1e-9).
-    let sc = Scene::column(
-        LawKind::Linear,
-        1000.0,
-        ColumnSupports::Pinned,
-        Resolution {
-            elements: 16,
-            order: 3,
-        },
-    );
-    let d = Discretisation::new(&sc).unwrap();
+    // the last sweep's first load. It agrees with the converged one (steady to 1e-8 over two
+    // sweeps, jitter up to 6e-9) to 1e-7: ten times the converged value's own tolerance.
+    let d = slender_linear_column();
     let converged = linear_buckling(&d, 1).unwrap();
     match crate::linear_buckling::linear_buckling_to(&d, 1, 1e-15) {
         Err(crate::linear_buckling::LinearBucklingError::NotConverged {

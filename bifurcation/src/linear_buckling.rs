@@ -134,6 +134,8 @@ pub fn linear_buckling_to(
         let mut x: Vec<Vec<f64>> = (0..m).map(|j| start_vector(n, j)).collect();
         let mut mus = vec![0.0; m];
         let mut track = Convergence::new(count.min(m), rtol);
+        // (A symmetric projection has real Ritz values only.)
+        let real = vec![true; m];
         let k0_inner = |a: &[f64], b: &[f64]| dot(a, &k0.mul_vec(b));
         for sweep in 0..SYMMETRIC_SWEEPS {
             let mut y = shifted_images(&f0, &neg_kg, &x, shift)?;
@@ -176,7 +178,7 @@ pub fn linear_buckling_to(
                 .iter()
                 .map(|&k| combine(&y, |r| eig.eigenvectors[(r, k)]))
                 .collect();
-            track.update(&new_mus, &mus, &vec![true; m]);
+            track.update(&new_mus, &mus, &real);
             mus = new_mus;
             if track.all() && sweep > 2 {
                 return Ok((mus, x, count.min(m)));

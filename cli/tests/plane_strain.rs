@@ -238,6 +238,14 @@ fn a_strip_critical_load_past_the_elements_spurious_onset_is_not_verified() {
     assert!(!last.contains(",ok,"), "{m3}");
 }
 
+/// `softbeam critical --model plane-strain --bc pinned ARGS --format json`, parsed.
+fn pinned_strip_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["critical", "--model", "plane-strain", "--bc", "pinned"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--format", "json"]);
+    serde_json::from_str(&ok_stdout(&all)).unwrap()
+}
+
 #[test]
 fn the_default_mesh_is_refined_across_the_thickness_past_the_spurious_onset() {
     // The same column without --thickness-elements: 20 x 4 finds the spurious point at strain
@@ -245,20 +253,7 @@ fn the_default_mesh_is_refined_across_the_thickness_past_the_spurious_onset() {
     // (aspect 2, onset 0.3175), which finds the slab's mode 3 (strain 0.280) to -1.8e-5
     // (measured). Tolerance 1e-4: the strip's default accuracy (issue 10) on a mesh whose
     // mode-1 error is 1.1e-5; the spurious point is 25% off, so it cannot pass.
-    let v: serde_json::Value = serde_json::from_str(&ok_stdout(&[
-        "critical",
-        "--model",
-        "plane-strain",
-        "--bc",
-        "pinned",
-        "--slenderness",
-        "5",
-        "--mode",
-        "3",
-        "--format",
-        "json",
-    ]))
-    .unwrap();
+    let v = pinned_strip_json(&["--slenderness", "5", "--mode", "3"]);
     assert_eq!(v["outcome"], "ok", "{v}");
     assert_eq!(v["elements"], 20, "{v}");
     assert_eq!(v["thickness_elements"], 8, "{v}");
@@ -285,22 +280,7 @@ fn the_refinement_stops_at_its_cap_and_names_the_meshes_tried() {
     // (0.2275 at aspect 1.33, 0.3175 at 2.67), 6 x 16 (aspect 5.33, onset 0.3725) finds the
     // slab's mode (strain 0.418, +0.16% measured) but past its onset; 6 x 32 would exceed
     // the cap of 16 across: NOT verified, with the three meshes.
-    let v: serde_json::Value = serde_json::from_str(&ok_stdout(&[
-        "critical",
-        "--model",
-        "plane-strain",
-        "--bc",
-        "pinned",
-        "--slenderness",
-        "2",
-        "--mode",
-        "2",
-        "--elements",
-        "6",
-        "--format",
-        "json",
-    ]))
-    .unwrap();
+    let v = pinned_strip_json(&["--slenderness", "2", "--mode", "2", "--elements", "6"]);
     let outcome = v["outcome"].as_str().unwrap();
     assert!(outcome.starts_with("NOT verified: mode 2"), "{outcome}");
     assert!(

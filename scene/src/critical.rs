@@ -274,7 +274,6 @@ pub fn evaluate_discrete(
 /// 8 times the second (measured at `L/H = 5`, mode 3, 20 elements along: 0.40 s, 1.8 s and
 /// 16 s on 4, 8 and 16 across).
 pub const MAX_REFINED_THICKNESS_ELEMENTS: usize = 16;
-const _: () = assert!(MAX_REFINED_THICKNESS_ELEMENTS <= softbeam_incremental::strip::MAX_ACROSS);
 
 /// The strip column's critical load on the default mesh across the thickness
 /// ([`softbeam_incremental::StripResolution::default`], 4 elements), refined when needed.
@@ -283,9 +282,9 @@ const _: () = assert!(MAX_REFINED_THICKNESS_ELEMENTS <= softbeam_incremental::st
 /// elements' own compressed-element instability. Those come before the strip's own mode, so
 /// the strip's point lies at a strain `e' >= e`, the found one's, and only a mesh whose
 /// onset exceeds `e` can verify it. The elements across the thickness are doubled until the
-/// mesh's onset exceeds `e` (elements longer along the axis than thick push it back: Q2
-/// 0.2275 at aspect 1, 0.3175 at 2, 0.3725 at 4; the mesh is uniform, aspect
-/// `(L/nx)/(H/ny)`), and the search is repeated, while the mesh stays within
+/// mesh's onset ([`softbeam_incremental::DiscreteProblem::spurious_onset_strain`]) exceeds `e`
+/// (elements longer along the axis than thick push it back: Q2 0.2275 at aspect 1, 0.3175 at
+/// 2, 0.3725 at 4), and the search is repeated, while the mesh stays within
 /// [`MAX_REFINED_THICKNESS_ELEMENTS`] and the strip's limits. Otherwise the point stays NOT
 /// verified, with the meshes tried. The record names the mesh it was computed on
 /// (`thickness_elements`). E.g. pinned, `L/H = 5`, mode 3: 20 x 4 finds the spurious point
@@ -297,42 +296,46 @@ pub fn evaluate_plane_strain_refining(
     resolution: Resolution,
 ) -> Result<Record, DiscreteError> {
     let nx = resolution.elements;
-    let fits = |ny: usize| {
-        // (MAX_REFINED_THICKNESS_ELEMENTS is below the strip's MAX_ACROSS.)
-        ny <= MAX_REFINED_THICKNESS_ELEMENTS
-            && nx.saturating_mul(ny) <= softbeam_incremental::strip::max_elements(resolution.order)
-    };
-    let onset = |ny: usize| {
-        softbeam_incremental::strip::spurious_onset_strain(
-            resolution.order,
-            slenderness * ny as f64 / nx as f64,
-        )
+    // The mesh with `ny` across and its onset, from the discretisation itself; `None` past
+    // the cap or the strip's own limits.
+    let mesh = |ny: usize| {
+        (ny <= MAX_REFINED_THICKNESS_ELEMENTS)
+            .then(|| plane_strain_column(bc, slenderness, resolution, ny).ok())
+            .flatten()
+            .and_then(|d| d.spurious_onset_strain().map(|o| (d, o)))
     };
     let mut ny = softbeam_incremental::StripResolution::default().thickness_elements;
+    let mut d = plane_strain_column(bc, slenderness, resolution, ny)?;
     let mut tried = Vec::new();
     loop {
-        let (mut record, past_onset) = plane_strain_record(bc, slenderness, mode, resolution, ny)?;
-        let found = record.critical_strain.unwrap_or(f64::INFINITY);
-        let mut next = 2 * ny;
-        while fits(next) && onset(next) <= found {
-            next *= 2;
-        }
-        if !past_onset || !fits(next) {
-            if past_onset {
-                tried.push(format!("{nx} x {ny}"));
-                record.outcome = format!(
-                    "{}; meshes tried (along x across): {}; a finer one across the thickness \
-                     with an onset past {found:.4} would exceed {} x {}",
-                    record.outcome,
-                    tried.join(", "),
-                    nx,
-                    MAX_REFINED_THICKNESS_ELEMENTS
-                );
-            }
+        let (mut record, past_onset) = strip_record(&d, bc, slenderness, mode, resolution, ny)?;
+        tried.push(format!("{nx} x {ny}"));
+        if !past_onset {
             return Ok(record);
         }
-        tried.push(format!("{nx} x {ny}"));
-        ny = next;
+        // The first doubling whose onset lies past the point found.
+        let found = record.critical_strain.unwrap_or(f64::INFINITY);
+        let mut next = 2 * ny;
+        let refined = loop {
+            match mesh(next) {
+                None => break None,
+                Some((finer, o)) if o > found => break Some(finer),
+                Some(_) => next *= 2,
+            }
+        };
+        match refined {
+            Some(finer) => (d, ny) = (finer, next),
+            None => {
+                record.outcome = format!(
+                    "{}; meshes tried (along x across): {}; no mesh up to {nx} x {} within the \
+                     strip's limits has an onset past {found:.4}",
+                    record.outcome,
+                    tried.join(", "),
+                    MAX_REFINED_THICKNESS_ELEMENTS
+                );
+                return Ok(record);
+            }
+        }
     }
 }
 
@@ -380,6 +383,34 @@ fn plane_strain_record(
     resolution: Resolution,
     thickness_elements: usize,
 ) -> Result<(Record, bool), DiscreteError> {
+    let d = plane_strain_column(bc, slenderness, resolution, thickness_elements)?;
+    strip_record(&d, bc, slenderness, mode, resolution, thickness_elements)
+}
+
+/// [`discrete_record`] of the strip column `d` with `thickness_elements` across.
+fn strip_record(
+    d: &Discretisation,
+    bc: Support,
+    slenderness: f64,
+    mode: u32,
+    resolution: Resolution,
+    thickness_elements: usize,
+) -> Result<(Record, bool), DiscreteError> {
+    let (mut r, past_onset) =
+        discrete_record(Model::PlaneStrain, d, bc, slenderness, mode, resolution)?;
+    r.thickness_elements = Some(thickness_elements);
+    Ok((r, past_onset))
+}
+
+/// The strip column of [`evaluate_plane_strain`] (supports of `bc`, a unit compressive end
+/// force at `X = L`) on `nx x ny` elements (`nx = resolution.elements`), uniform along the
+/// axis; bad input names the options.
+fn plane_strain_column(
+    bc: Support,
+    slenderness: f64,
+    resolution: Resolution,
+    thickness_elements: usize,
+) -> Result<Discretisation, DiscreteError> {
     use softbeam_incremental::{End, Load, LoadKind, StripResolution, Support as EndSupport};
     let (left, right) = match bc {
         Support::Pinned => (EndSupport::Platen, EndSupport::Platen),
@@ -401,15 +432,11 @@ fn plane_strain_record(
         thickness_elements,
         ..StripResolution::default()
     };
-    let d = Discretisation::plane_strain(&scene, res).map_err(|e| {
+    Discretisation::plane_strain(&scene, res).map_err(|e| {
         DiscreteError::Input(format!(
             "--elements/--order/--thickness-elements/--slenderness: {e}"
         ))
-    })?;
-    let (mut r, past_onset) =
-        discrete_record(Model::PlaneStrain, &d, bc, slenderness, mode, resolution)?;
-    r.thickness_elements = Some(thickness_elements);
-    Ok((r, past_onset))
+    })
 }
 
 /// The record of the `mode`-th discrete critical load of `d` (a scan that ends without the
