@@ -92,6 +92,7 @@ fn strip(sc: &Scene, ny: usize, grading: f64) -> Result<Discretisation, String> 
         StripResolution {
             thickness_elements: ny,
             grading,
+            ..Default::default()
         },
     )
     .map_err(|e| e.to_string())

@@ -49,6 +49,7 @@ fn main() {
             let res = StripResolution {
                 thickness_elements: ny,
                 grading: 1.0,
+                ..Default::default()
             };
             Discretisation::plane_strain(&scene, res).expect("valid strip")
         }

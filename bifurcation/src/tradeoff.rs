@@ -410,6 +410,7 @@ pub fn run_strip(case: &Case, nx: usize, ny: usize) -> Result<StripLevel, Refere
         StripResolution {
             thickness_elements: ny,
             grading,
+            ..Default::default()
         },
     )
     .map_err(|e| err(e.to_string()))?;

@@ -29,6 +29,7 @@ fn platen_column(s: f64, nx: usize, ny: usize) -> Discretisation {
         StripResolution {
             thickness_elements: ny,
             grading: 1.0,
+            ..Default::default()
         },
     )
     .unwrap()
@@ -195,6 +196,7 @@ fn linearised_buckling_of_the_strip_brackets_its_pencil_index() {
                 StripResolution {
                     thickness_elements: ny,
                     grading: 1.0,
+                    ..Default::default()
                 },
             )
             .unwrap();
@@ -258,6 +260,7 @@ fn assert_q4_fast_path_meets_the_slab(s: f64, count: usize) {
         StripResolution {
             thickness_elements: 4,
             grading: 1.0,
+            ..Default::default()
         },
     )
     .unwrap();

@@ -10,6 +10,7 @@ use softbeam_cli::plot::{self, Series};
 use softbeam_cli::range::{Slenderness, Vary};
 use softbeam_cli::run::{CriticalResult, PathResult, RunResult, TraceRecord};
 use softbeam_cli::scene_file::SceneFile;
+use softbeam_incremental::strip::StripElement;
 use softbeam_incremental::Resolution;
 use softbeam_model::Support;
 use softbeam_scene::{critical, sweep};
@@ -78,12 +79,25 @@ pub fn critical(
     elements: Option<usize>,
     order: Option<usize>,
     thickness_elements: Option<usize>,
+    strip_element: Option<StripElement>,
     format: Format,
 ) -> CmdResult {
     if thickness_elements.is_some() && model != Model::PlaneStrain {
         return Err((
             2,
             "error: --thickness-elements applies only to --model plane-strain".into(),
+        ));
+    }
+    if strip_element.is_some() && model != Model::PlaneStrain {
+        return Err((
+            2,
+            "error: --strip-element applies only to --model plane-strain".into(),
+        ));
+    }
+    if strip_element == Some(StripElement::ScottVogelius) && order.is_some_and(|k| k != 2) {
+        return Err((
+            2,
+            "error: --order: the Scott-Vogelius element is of order 2 only (P2 / P1-disc)".into(),
         ));
     }
     let method = if model == Model::PlaneStrain {
@@ -117,9 +131,16 @@ pub fn critical(
                 "critical load, {} elements of order {}",
                 res.elements, res.order
             );
-            crate::progress::with_spinner(&what, || match thickness_elements {
-                Some(ny) => critical::evaluate_plane_strain(bc, slenderness, mode, res, ny),
-                None => critical::evaluate_discrete(model, bc, slenderness, mode, res),
+            crate::progress::with_spinner(&what, || match model {
+                Model::PlaneStrain => critical::evaluate_plane_strain_as_asked(
+                    bc,
+                    slenderness,
+                    mode,
+                    res,
+                    thickness_elements,
+                    strip_element,
+                ),
+                _ => critical::evaluate_discrete(model, bc, slenderness, mode, res),
             })
             .map_err(|e| (e.exit_code(), format!("error: {e}")))?
         }

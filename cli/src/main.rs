@@ -8,6 +8,7 @@ mod progress;
 use clap::{Parser, Subcommand, ValueEnum};
 use softbeam_cli::args::{self, Model, ModelList};
 use softbeam_cli::range;
+use softbeam_incremental::strip::StripElement;
 use softbeam_model::Support;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,6 +26,18 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// The plane-strain strip's element family (`critical --model plane-strain`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StripElementArg {
+    /// Qk displacement, discontinuous P(k-1) pressure (k = --order); spurious
+    /// compressed-element instabilities past a tabulated strain, refined past when possible.
+    Quadrilateral,
+    /// P2 / discontinuous P1 on the barycentric split of each rectangle's two triangles:
+    /// no spurious instability, upper bounds for the platen column, order 2 only, about 3
+    /// times Q2's band and less accurate per unknown (default 8 across).
+    ScottVogelius,
 }
 
 /// Output format of `critical` and `run`.
@@ -100,6 +113,9 @@ enum Command {
         /// order 3)
         #[arg(long, allow_hyphen_values = true, value_parser = args::parse_thickness_elements)]
         thickness_elements: Option<usize>,
+        /// plane-strain only: the strip's element family (default quadrilateral)
+        #[arg(long, value_enum)]
+        strip_element: Option<StripElementArg>,
         /// Output format
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
@@ -236,15 +252,20 @@ fn dispatch(cli: Cli) -> Result<(), (u8, String)> {
             elements,
             order,
             thickness_elements,
+            strip_element,
             format,
             tolerance,
         } => match (tolerance, model) {
             (Some(t), _) => {
-                if elements.is_some() || order.is_some() || thickness_elements.is_some() {
+                if elements.is_some()
+                    || order.is_some()
+                    || thickness_elements.is_some()
+                    || strip_element.is_some()
+                {
                     return Err((
                         2,
-                        "error: --elements, --order and --thickness-elements are chosen by \
-                         --tolerance: remove them"
+                        "error: --elements, --order, --thickness-elements and --strip-element \
+                         are chosen by --tolerance: remove them"
                             .into(),
                     ));
                 }
@@ -260,6 +281,10 @@ fn dispatch(cli: Cli) -> Result<(), (u8, String)> {
                 elements,
                 order,
                 thickness_elements,
+                strip_element.map(|e| match e {
+                    StripElementArg::Quadrilateral => StripElement::Quadrilateral,
+                    StripElementArg::ScottVogelius => StripElement::ScottVogelius,
+                }),
                 format,
             ),
         },

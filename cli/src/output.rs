@@ -30,7 +30,14 @@ pub fn table(r: &Record) -> String {
         "method           {}{}\n",
         r.method,
         match (r.elements, r.thickness_elements) {
-            (Some(n), Some(ny)) => format!(" ({n} x {ny} elements, along x across)"),
+            (Some(n), Some(ny)) => format!(
+                " ({n} x {ny} {}elements, along x across)",
+                if r.strip_element == Some("scott-vogelius") {
+                    "Scott-Vogelius "
+                } else {
+                    ""
+                }
+            ),
             (Some(n), None) => format!(" ({n} elements)"),
             _ => String::new(),
         }

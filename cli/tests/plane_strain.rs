@@ -327,6 +327,71 @@ fn q4_strip_between_platens_meets_the_slab_to_1e_7() {
 }
 
 #[test]
+fn the_scott_vogelius_strip_is_spurious_free_and_above_the_slab() {
+    // L/H = 2, mode 1 on 4 x 2 elements: the strain of the slab's mode (about 0.2) is near the
+    // square Q2 elements' onset; the Scott-Vogelius column's load is an upper bound (its
+    // admissible increments are exact ones, theory Sec. 14.1), measured +8.7% here and the same
+    // to 1e-9 by the library's independent index bisection (strip::tests). Bounds: above the
+    // slab, and below +12% (the error at H/2 of the convergence test, observed order 3.2).
+    const SV_4X2: [&str; 8] = [
+        "--slenderness",
+        "2",
+        "--elements",
+        "4",
+        "--thickness-elements",
+        "2",
+        "--strip-element",
+        "scott-vogelius",
+    ];
+    let v = pinned_strip_json(&SV_4X2);
+    assert_eq!(v["outcome"], "ok", "{v}");
+    assert_eq!(v["strip_element"], "scott-vogelius", "{v}");
+    assert_eq!(v["thickness_elements"], 2, "{v}");
+    let err = v["error_vs_slab"].as_f64().unwrap();
+    assert!(err > 0.0 && err < 0.12, "{err}");
+    // The quadrilaterals say which element they are; the table names the Scott-Vogelius one.
+    let q = pinned_strip_json(&["--slenderness", "5", "--thickness-elements", "2"]);
+    assert_eq!(q["strip_element"], "quadrilateral", "{q}");
+    let mut table = vec!["critical", "--model", "plane-strain", "--bc", "pinned"];
+    table.extend_from_slice(&SV_4X2);
+    let t = ok_stdout(&table);
+    assert!(t.contains("(4 x 2 Scott-Vogelius elements"), "{t}");
+}
+
+#[test]
+fn strip_element_flag_is_checked_and_named() {
+    let fails = |args: &[&str], needle: &str| {
+        let o = bin(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    };
+    let base = ["critical", "--bc", "pinned", "--slenderness", "5"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        base.iter().chain(extra.iter()).cloned().collect()
+    };
+    fails(
+        &with(&["--model", "timoshenko", "--strip-element", "scott-vogelius"]),
+        "--strip-element applies only to --model plane-strain",
+    );
+    fails(
+        &with(&[
+            "--model",
+            "plane-strain",
+            "--strip-element",
+            "scott-vogelius",
+            "--order",
+            "3",
+        ]),
+        "--order",
+    );
+    fails(
+        &with(&["--model", "plane-strain", "--strip-element", "triangle"]),
+        "scott-vogelius",
+    );
+}
+
+#[test]
 fn thickness_elements_flag_is_checked_and_named() {
     let fails = |args: &[&str], needle: &str| {
         let o = bin(args);

@@ -30,6 +30,8 @@ pub struct StripResolution {
     /// Geometric grading towards bonded faces: longest / shortest element length along the
     /// axis (`>= 1`; 1 = uniform).
     pub grading: f64,
+    /// The element family (default: Q2 / P1-disc quadrilaterals).
+    pub element: crate::strip::StripElement,
 }
 
 impl Default for StripResolution {
@@ -38,6 +40,7 @@ impl Default for StripResolution {
         Self {
             thickness_elements: 4,
             grading: 1.0,
+            element: crate::strip::StripElement::Quadrilateral,
         }
     }
 }
@@ -176,6 +179,7 @@ pub fn strip_config(scene: &Scene, res: &StripResolution) -> Result<StripConfig,
         ny: res.thickness_elements,
         order,
         grading: res.grading,
+        element: res.element,
     })
 }
 
@@ -334,7 +338,7 @@ impl DiscreteProblem for StripProblem {
         "plane-strain"
     }
     fn spurious_onset_strain(&self) -> Option<f64> {
-        Some(self.strip.spurious_onset_strain())
+        self.strip.spurious_onset_strain()
     }
     fn max_compressive_strain(&self, u: &[f64]) -> Option<f64> {
         Some(1.0 - self.strip.min_principal_stretch(u))

@@ -228,11 +228,12 @@ fn scene_from(obj: &Bound<'_, PyAny>) -> PyResult<SceneFile> {
     ))
 }
 
-/// `critical(model, bc, slenderness, mode, method, elements, order, thickness_elements)`: the
-/// fields of `softbeam critical --format json` (`thickness_elements`: plane-strain only, like
-/// `--thickness-elements`).
+/// `critical(model, bc, slenderness, mode, method, elements, order, thickness_elements,
+/// strip_element)`: the fields of `softbeam critical --format json` (`thickness_elements` and
+/// `strip_element` = `"quadrilateral"` or `"scott-vogelius"`: plane-strain only, like
+/// `--thickness-elements` and `--strip-element`).
 #[pyfunction]
-#[pyo3(signature = (model, bc, slenderness, mode=1, method="analytic", elements=None, order=None, thickness_elements=None))]
+#[pyo3(signature = (model, bc, slenderness, mode=1, method="analytic", elements=None, order=None, thickness_elements=None, strip_element=None))]
 #[allow(clippy::too_many_arguments)] // the Python signature: keyword arguments with defaults
 fn critical(
     py: Python<'_>,
@@ -244,10 +245,36 @@ fn critical(
     elements: Option<usize>,
     order: Option<usize>,
     thickness_elements: Option<usize>,
+    strip_element: Option<&str>,
 ) -> PyResult<Py<PyAny>> {
     let model: Model = model
         .parse()
         .map_err(|e: String| scene_error(format!("model: {e}")))?;
+    use softbeam_incremental::strip::StripElement;
+    let strip_element = match strip_element.map(|e| e.trim().to_ascii_lowercase()) {
+        None => None,
+        Some(e) if model != Model::PlaneStrain => {
+            return Err(scene_error(format!(
+                "strip_element: {e:?} applies only to model=\"plane-strain\""
+            )))
+        }
+        Some(e) => match e.as_str() {
+            "quadrilateral" => Some(StripElement::Quadrilateral),
+            "scott-vogelius" => {
+                if order.is_some_and(|k| k != 2) {
+                    return Err(scene_error(
+                        "order: the Scott-Vogelius element is of order 2 only (P2 / P1-disc)",
+                    ));
+                }
+                Some(StripElement::ScottVogelius)
+            }
+            _ => {
+                return Err(scene_error(format!(
+                    "strip_element: {e:?} is not one of \"quadrilateral\", \"scott-vogelius\""
+                )))
+            }
+        },
+    };
     if let Some(ny) = thickness_elements {
         if model != Model::PlaneStrain {
             return Err(scene_error(
@@ -283,14 +310,27 @@ fn critical(
         }
         "discrete" => {
             let d = Resolution::default();
+            // The CLI's default meshes: the strip's along-axis count follows L/H.
+            let along = if model == Model::PlaneStrain {
+                softbeam_scene::scene_file::plane_strain_elements(s)
+            } else {
+                d.elements
+            };
             let res = Resolution {
-                elements: elements.unwrap_or(d.elements),
+                elements: elements.unwrap_or(along),
                 order: order.unwrap_or(d.order),
             };
             let stop = AtomicBool::new(false);
-            let (r, interrupted) = run_interruptible(py, &stop, || match thickness_elements {
-                Some(ny) => output::evaluate_plane_strain(bc, s, mode, res, ny),
-                None => output::evaluate_discrete(model, bc, s, mode, res),
+            let (r, interrupted) = run_interruptible(py, &stop, || match model {
+                Model::PlaneStrain => output::evaluate_plane_strain_as_asked(
+                    bc,
+                    s,
+                    mode,
+                    res,
+                    thickness_elements,
+                    strip_element,
+                ),
+                _ => output::evaluate_discrete(model, bc, s, mode, res),
             });
             if let Some(e) = interrupted {
                 return Err(e);

@@ -83,6 +83,12 @@ def test_critical_matches_cli_json(cli, args):
               thickness_elements=4), "thickness_elements"),
         (dict(model="plane-strain", bc="pinned", slenderness=5.0, thickness_elements=0),
          "thickness_elements"),
+        (dict(model="timoshenko", bc="pinned", slenderness=5.0, method="discrete",
+              strip_element="scott-vogelius"), "strip_element"),
+        (dict(model="plane-strain", bc="pinned", slenderness=5.0, method="discrete",
+              strip_element="triangle"), "strip_element"),
+        (dict(model="plane-strain", bc="pinned", slenderness=5.0, method="discrete", order=3,
+              strip_element="scott-vogelius"), "order"),
     ],
 )
 def test_critical_bad_input_names_the_argument(kwargs, word):
@@ -103,6 +109,30 @@ def test_critical_plane_strain_q4_matches_cli_and_the_slab(cli):
                             thickness_elements=4)
     assert got == out
     assert abs(got["error_vs_slab"]) < 1e-7
+
+
+def test_critical_plane_strain_default_mesh_is_the_clis(cli):
+    # Without elements the strip's mesh follows L/H as in the CLI (20 x 4 at L/H = 5).
+    args = ["critical", "--model", "plane-strain", "--bc", "pinned", "--slenderness", "5",
+            "--format", "json"]
+    out = json.loads(subprocess.run([cli, *args], capture_output=True, text=True, check=True).stdout)
+    got = softbeam.critical("plane-strain", "pinned", 5.0, method="discrete")
+    assert got == out
+    assert got["elements"] == 20 and got["thickness_elements"] == 4
+
+
+def test_critical_plane_strain_scott_vogelius_matches_cli(cli):
+    # The Scott-Vogelius column at L/H = 2 on 4 x 2 elements: the CLI's record, an upper bound
+    # of the slab (theory Sec. 14.1; +8.7% measured at this mesh).
+    args = ["critical", "--model", "plane-strain", "--bc", "pinned", "--slenderness", "2",
+            "--elements", "4", "--thickness-elements", "2", "--strip-element", "scott-vogelius",
+            "--format", "json"]
+    out = json.loads(subprocess.run([cli, *args], capture_output=True, text=True, check=True).stdout)
+    got = softbeam.critical("plane-strain", "pinned", 2.0, method="discrete", elements=4,
+                            thickness_elements=2, strip_element="scott-vogelius")
+    assert got == out
+    assert got["strip_element"] == "scott-vogelius"
+    assert 0.0 < got["error_vs_slab"] < 0.12
 
 
 # --- run -----------------------------------------------------------------------------------

@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 use softbeam_bifurcation::critical::{critical_points, CriticalError, CriticalOptions};
+use softbeam_incremental::strip::StripElement;
 use softbeam_incremental::{Discretisation, Resolution, Scene};
 use softbeam_model::analytic::{closed_form, Critical, NoCritical};
 use softbeam_model::slab::slab_critical;
@@ -108,6 +109,9 @@ pub struct Record {
     /// the mesh the result was computed on, after any refinement of
     /// [`evaluate_discrete`]'s default mesh.
     pub thickness_elements: Option<usize>,
+    /// The strip's element family (`quadrilateral` or `scott-vogelius`; `None` for the beams
+    /// and the closed forms).
+    pub strip_element: Option<&'static str>,
 }
 
 /// The closed-form sweep's row (the columns of `softbeam sweep --model ...`).
@@ -172,6 +176,7 @@ pub fn evaluate(model: Model, bc: Support, slenderness: f64, mode: u32) -> Recor
                 method: "analytic",
                 elements: None,
                 thickness_elements: None,
+                strip_element: None,
             }
         }
     };
@@ -208,6 +213,7 @@ pub fn evaluate(model: Model, bc: Support, slenderness: f64, mode: u32) -> Recor
         method: "analytic",
         elements: None,
         thickness_elements: None,
+        strip_element: None,
     }
 }
 
@@ -300,15 +306,16 @@ pub fn evaluate_plane_strain_refining(
     // the cap or the strip's own limits.
     let mesh = |ny: usize| {
         (ny <= MAX_REFINED_THICKNESS_ELEMENTS)
-            .then(|| plane_strain_column(bc, slenderness, resolution, ny).ok())
+            .then(|| plane_strain_column(bc, slenderness, resolution, ny, QUAD).ok())
             .flatten()
             .and_then(|d| d.spurious_onset_strain().map(|o| (d, o)))
     };
     let mut ny = softbeam_incremental::StripResolution::default().thickness_elements;
-    let mut d = plane_strain_column(bc, slenderness, resolution, ny)?;
+    let mut d = plane_strain_column(bc, slenderness, resolution, ny, QUAD)?;
     let mut tried = Vec::new();
     loop {
-        let (mut record, past_onset) = strip_record(&d, bc, slenderness, mode, resolution, ny)?;
+        let (mut record, past_onset) =
+            strip_record(&d, bc, slenderness, mode, resolution, ny, QUAD)?;
         tried.push(format!("{nx} x {ny}"));
         if !past_onset {
             return Ok(record);
@@ -328,7 +335,9 @@ pub fn evaluate_plane_strain_refining(
             None => {
                 record.outcome = format!(
                     "{}; meshes tried (along x across): {}; no mesh up to {nx} x {} within the \
-                     strip's limits has an onset past {found:.4}",
+                     strip's limits has an onset past {found:.4} (--strip-element \
+                     scott-vogelius has none: a spurious-free upper bound, about 1% high on \
+                     16 across)",
                     record.outcome,
                     tried.join(", "),
                     MAX_REFINED_THICKNESS_ELEMENTS
@@ -363,28 +372,63 @@ pub fn strip_critical_note(mode: usize, a: f64, onset: Option<f64>) -> Option<St
 /// `X = L` moving axially, `cantilever` = bonded at `X = 0`, free at `X = L` under a uniform
 /// compressive dead traction; `thickness_elements` across the thickness (`resolution.order`
 /// is the element degree, 2..=4), on exactly that mesh (a point past its spurious onset is
-/// NOT verified; [`evaluate_plane_strain_refining`] refines instead).
+/// NOT verified; [`evaluate_plane_strain_refining`] refines instead), of the element family
+/// `element` (the Scott-Vogelius element has no spurious onset: its critical loads of the
+/// platen column are upper bounds, [`softbeam_incremental::strip::alfeld`]).
 pub fn evaluate_plane_strain(
     bc: Support,
     slenderness: f64,
     mode: u32,
     resolution: Resolution,
     thickness_elements: usize,
+    element: StripElement,
 ) -> Result<Record, DiscreteError> {
-    plane_strain_record(bc, slenderness, mode, resolution, thickness_elements).map(|(r, _)| r)
+    let d = plane_strain_column(bc, slenderness, resolution, thickness_elements, element)?;
+    strip_record(
+        &d,
+        bc,
+        slenderness,
+        mode,
+        resolution,
+        thickness_elements,
+        element,
+    )
+    .map(|(r, _)| r)
 }
 
-/// [`evaluate_plane_strain`]'s record and whether its point lies past the mesh's spurious
-/// onset.
-fn plane_strain_record(
+const QUAD: StripElement = StripElement::Quadrilateral;
+
+/// Elements across the thickness of the Scott-Vogelius strip when none are given. It needs no
+/// refinement past an onset (it has none) but is less accurate per unknown than Q2: the
+/// pinned column at `L/H = 2`, mode 2, is 2.4% above the slab on 8 x 8 and 0.6% on 8 x 16
+/// (Q2 finds spurious modes there on every mesh up to 16 across); mode 1, on the meshes
+/// `H/2, H/4, H/8, H/16`: 8.7e-2, 9.4e-3, 8.9e-4, 7.2e-5 (orders 3.2, 3.4, 3.6 towards 4).
+pub const SCOTT_VOGELIUS_THICKNESS_ELEMENTS: usize = 8;
+
+/// The strip column's critical load as `critical --model plane-strain` asks for it: the
+/// Scott-Vogelius element on `thickness_elements` across
+/// ([`SCOTT_VOGELIUS_THICKNESS_ELEMENTS`] if not given); the quadrilaterals on exactly
+/// `thickness_elements` when given, else refined ([`evaluate_plane_strain_refining`]).
+pub fn evaluate_plane_strain_as_asked(
     bc: Support,
     slenderness: f64,
     mode: u32,
     resolution: Resolution,
-    thickness_elements: usize,
-) -> Result<(Record, bool), DiscreteError> {
-    let d = plane_strain_column(bc, slenderness, resolution, thickness_elements)?;
-    strip_record(&d, bc, slenderness, mode, resolution, thickness_elements)
+    thickness_elements: Option<usize>,
+    element: Option<StripElement>,
+) -> Result<Record, DiscreteError> {
+    match (element.unwrap_or(QUAD), thickness_elements) {
+        (StripElement::ScottVogelius, ny) => evaluate_plane_strain(
+            bc,
+            slenderness,
+            mode,
+            resolution,
+            ny.unwrap_or(SCOTT_VOGELIUS_THICKNESS_ELEMENTS),
+            StripElement::ScottVogelius,
+        ),
+        (QUAD, Some(ny)) => evaluate_plane_strain(bc, slenderness, mode, resolution, ny, QUAD),
+        (QUAD, None) => evaluate_plane_strain_refining(bc, slenderness, mode, resolution),
+    }
 }
 
 /// [`discrete_record`] of the strip column `d` with `thickness_elements` across.
@@ -395,10 +439,12 @@ fn strip_record(
     mode: u32,
     resolution: Resolution,
     thickness_elements: usize,
+    element: StripElement,
 ) -> Result<(Record, bool), DiscreteError> {
     let (mut r, past_onset) =
         discrete_record(Model::PlaneStrain, d, bc, slenderness, mode, resolution)?;
     r.thickness_elements = Some(thickness_elements);
+    r.strip_element = Some(element.name());
     Ok((r, past_onset))
 }
 
@@ -410,6 +456,7 @@ fn plane_strain_column(
     slenderness: f64,
     resolution: Resolution,
     thickness_elements: usize,
+    element: StripElement,
 ) -> Result<Discretisation, DiscreteError> {
     use softbeam_incremental::{End, Load, LoadKind, StripResolution, Support as EndSupport};
     let (left, right) = match bc {
@@ -430,11 +477,12 @@ fn plane_strain_column(
     };
     let res = StripResolution {
         thickness_elements,
+        element,
         ..StripResolution::default()
     };
     Discretisation::plane_strain(&scene, res).map_err(|e| {
         DiscreteError::Input(format!(
-            "--elements/--order/--thickness-elements/--slenderness: {e}"
+            "--elements/--order/--thickness-elements/--strip-element/--slenderness: {e}"
         ))
     })
 }
@@ -518,6 +566,7 @@ fn discrete_record(
             method: "discrete",
             elements: Some(resolution.elements),
             thickness_elements: None,
+            strip_element: None,
         },
         past_onset,
     ))

@@ -1130,6 +1130,7 @@ impl SceneFile {
             let strip = softbeam_incremental::StripResolution {
                 thickness_elements: ny,
                 grading,
+                ..Default::default()
             };
             (nx, Some(strip))
         } else {

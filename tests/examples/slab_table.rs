@@ -64,6 +64,7 @@ fn run(s: f64, mode: u32, k: usize, nx: usize, ny: usize) -> Outcome {
             order: k,
         },
         ny,
+        softbeam_incremental::strip::StripElement::Quadrilateral,
     )
     .map_err(|e| format!("L/H {s} mode {mode} Q{k} {nx} x {ny}: {e}"))?;
     let secs = t.elapsed().as_secs_f64();

@@ -465,6 +465,7 @@ fn bonded_critical(s: f64, ny: usize) -> Result<f64, String> {
         StripResolution {
             thickness_elements: ny,
             grading: GRADING,
+            ..Default::default()
         },
     )
     .map_err(|e| e.to_string())?;

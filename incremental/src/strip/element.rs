@@ -195,22 +195,24 @@ fn deformation(r: &Reference, g: usize, geo: &Geometry, ue: &[f64]) -> [f64; 4] 
 /// The smallest principal stretch (smallest singular value of `F`) at the element's Gauss
 /// points: `sqrt` of the smaller eigenvalue of `C = F^T F`.
 pub fn min_principal_stretch(r: &Reference, geo: &Geometry, ue: &[f64]) -> f64 {
-    let mut m = f64::INFINITY;
-    for g in 0..r.points() {
-        let f = deformation(r, g, geo, ue);
-        let (c11, c12, c22) = (
-            f[0] * f[0] + f[2] * f[2],
-            f[0] * f[1] + f[2] * f[3],
-            f[1] * f[1] + f[3] * f[3],
-        );
-        let half_tr = 0.5 * (c11 + c22);
-        let det = (f[0] * f[3] - f[1] * f[2]).powi(2);
-        // lambda_min = det / lambda_max, without the cancellation of half_tr - sqrt(...).
-        let lmax = half_tr + (0.25 * (c11 - c22).powi(2) + c12 * c12).sqrt();
-        let lmin = if lmax > 0.0 { det / lmax } else { 0.0 };
-        m = m.min(lmin.max(0.0).sqrt());
-    }
-    m
+    (0..r.points())
+        .map(|g| smallest_stretch(deformation(r, g, geo, ue)))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The smallest principal stretch of `F` (row-major `11, 12, 21, 22`): the square root of
+/// the smaller eigenvalue of `C = F^T F`, computed as `det C / lambda_max` (no cancellation).
+pub fn smallest_stretch(f: [f64; 4]) -> f64 {
+    let (c11, c12, c22) = (
+        f[0] * f[0] + f[2] * f[2],
+        f[0] * f[1] + f[2] * f[3],
+        f[1] * f[1] + f[3] * f[3],
+    );
+    let half_tr = 0.5 * (c11 + c22);
+    let det = (f[0] * f[3] - f[1] * f[2]).powi(2);
+    let lmax = half_tr + (0.25 * (c11 - c22).powi(2) + c12 * c12).sqrt();
+    let lmin = if lmax > 0.0 { det / lmax } else { 0.0 };
+    lmin.max(0.0).sqrt()
 }
 
 /// Element Lagrangian, gradient `ge` (length `nl(k)`: `nu(k)` displacement then `np(k)`
@@ -264,50 +266,93 @@ fn evaluate_k<const K: usize>(
         let w = r.w[g] * jac;
         let ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] + f[3] * f[3];
         energy += w * (0.5 * (ff - 2.0) - pi * (det - 1.0));
-        // cof F = [[F22, -F21], [-F12, F11]] (row-major 11, 12, 21, 22).
-        let cof = [f[3], -f[2], -f[1], f[0]];
-        if let Some(ge) = ge.as_deref_mut() {
-            let p = [
-                f[0] - pi * cof[0],
-                f[1] - pi * cof[1],
-                f[2] - pi * cof[2],
-                f[3] - pi * cof[3],
-            ];
-            for a in 0..nn {
-                ge[2 * a] += w * (p[0] * gx[a] + p[1] * gy[a]);
-                ge[2 * a + 1] += w * (p[2] * gx[a] + p[3] * gy[a]);
-            }
-            for k in 0..npr {
-                ge[nu + k] -= w * psi[k] * (det - 1.0);
-            }
+        add_point(
+            &f,
+            pi,
+            det,
+            w,
+            &gx[..nn],
+            &gy[..nn],
+            |a| a,
+            &psi[..npr],
+            nu,
+            nl,
+            ge.as_deref_mut(),
+            ke.as_deref_mut(),
+        );
+    }
+    Ok(energy)
+}
+
+/// One quadrature point's share of the gradient and Hessian of the density
+/// `(1/2)(F:F - 2) - pi (det F - 1)` (weight `w` included), shared by the Qk and the
+/// Scott-Vogelius ([`super::alfeld`]) elements: node `i` has the physical gradients
+/// `(gx[i], gy[i])` and the local dofs `2 a`, `2 a + 1`, `a = local(i)`; the pressure basis
+/// `psi` has its coefficients at `p0..`; `nl` is the row length of `ke`. Nominal stress
+/// `P = F - pi cof F`; Hessian `grad N_a . grad N_b` on both components plus
+/// `-pi d2J[dF, DF]`, and `-psi_k cof F : dF` between pressure and displacement.
+#[allow(clippy::too_many_arguments)] // the point's state and its place in the element
+#[inline(always)]
+pub(super) fn add_point(
+    f: &[f64; 4],
+    pi: f64,
+    det: f64,
+    w: f64,
+    gx: &[f64],
+    gy: &[f64],
+    local: impl Fn(usize) -> usize,
+    psi: &[f64],
+    p0: usize,
+    nl: usize,
+    ge: Option<&mut [f64]>,
+    ke: Option<&mut [f64]>,
+) {
+    // cof F = [[F22, -F21], [-F12, F11]] (row-major 11, 12, 21, 22).
+    let cof = [f[3], -f[2], -f[1], f[0]];
+    let nn = gx.len();
+    if let Some(ge) = ge {
+        let p = [
+            f[0] - pi * cof[0],
+            f[1] - pi * cof[1],
+            f[2] - pi * cof[2],
+            f[3] - pi * cof[3],
+        ];
+        for i in 0..nn {
+            let a = local(i);
+            ge[2 * a] += w * (p[0] * gx[i] + p[1] * gy[i]);
+            ge[2 * a + 1] += w * (p[2] * gx[i] + p[3] * gy[i]);
         }
-        if let Some(ke) = ke.as_deref_mut() {
-            let wp = w * pi;
-            for a in 0..nn {
-                for b in 0..nn {
-                    let dot = w * (gx[a] * gx[b] + gy[a] * gy[b]);
-                    // u_x(a) with u_y(b): -pi (dF11 DF22 - dF12 DF21).
-                    let xy = -wp * (gx[a] * gy[b] - gy[a] * gx[b]);
-                    ke[(2 * a) * nl + 2 * b] += dot;
-                    ke[(2 * a + 1) * nl + 2 * b + 1] += dot;
-                    ke[(2 * a) * nl + 2 * b + 1] += xy;
-                    ke[(2 * b + 1) * nl + 2 * a] += xy;
-                }
-                // d/du of -(det - 1): -cof : dF.
-                let jx = cof[0] * gx[a] + cof[1] * gy[a];
-                let jy = cof[2] * gx[a] + cof[3] * gy[a];
-                for k in 0..npr {
-                    let vx = -w * psi[k] * jx;
-                    let vy = -w * psi[k] * jy;
-                    ke[(2 * a) * nl + nu + k] += vx;
-                    ke[(nu + k) * nl + 2 * a] += vx;
-                    ke[(2 * a + 1) * nl + nu + k] += vy;
-                    ke[(nu + k) * nl + 2 * a + 1] += vy;
-                }
+        for (k, ps) in psi.iter().enumerate() {
+            ge[p0 + k] -= w * ps * (det - 1.0);
+        }
+    }
+    if let Some(ke) = ke {
+        let wp = w * pi;
+        for i in 0..nn {
+            let a = local(i);
+            for j in 0..nn {
+                let b = local(j);
+                let dot = w * (gx[i] * gx[j] + gy[i] * gy[j]);
+                // u_x(a) with u_y(b): -pi (dF11 DF22 - dF12 DF21).
+                let xy = -wp * (gx[i] * gy[j] - gy[i] * gx[j]);
+                ke[(2 * a) * nl + 2 * b] += dot;
+                ke[(2 * a + 1) * nl + 2 * b + 1] += dot;
+                ke[(2 * a) * nl + 2 * b + 1] += xy;
+                ke[(2 * b + 1) * nl + 2 * a] += xy;
+            }
+            // d/du of -(det - 1): -cof : dF.
+            let jx = cof[0] * gx[i] + cof[1] * gy[i];
+            let jy = cof[2] * gx[i] + cof[3] * gy[i];
+            for (k, ps) in psi.iter().enumerate() {
+                let vx = -w * ps * jx;
+                let vy = -w * ps * jy;
+                ke[(2 * a) * nl + p0 + k] += vx;
+                ke[(p0 + k) * nl + 2 * a] += vx;
+                ke[(2 * a + 1) * nl + p0 + k] += vy;
+                ke[(p0 + k) * nl + 2 * a + 1] += vy;
             }
         }
     }
-    Ok(energy)
 }
 
 #[cfg(test)]

@@ -18,6 +18,11 @@
 //! So the stability index (negative eigenvalues of the constrained second variation) is the
 //! number of negative `LDL^T` pivots minus `n_p`.
 //!
+//! [`StripElement::ScottVogelius`] instead splits each rectangle into six triangles carrying
+//! P2 / discontinuous P1 ([`alfeld`]): no spurious compressed-element instability, upper
+//! bounds for the platen column, order 2 only. Its inner nodes' displacements and its 18
+//! pressures are private to the element, like the Qk pressures; `n_p` counts the pressures.
+//!
 //! # Numbering
 //! Dofs are numbered column by column along `X` (x-major, across the thickness inside a
 //! column); each element's pressure dofs come right after the displacement dofs of its
@@ -29,13 +34,18 @@
 //! Every pressure dof is then eliminated after all displacement dofs it couples to, so its
 //! `LDL^T` pivot is the Schur complement `-b^T K^-1 b < 0` of a stable state and the unpivoted
 //! banded factorisation of [`crate::band`] applies. Half-bandwidth about
-//! `(k + 1) 2 (k ny + 1) + n_p ny` (Q2: about `15 ny`).
+//! `(k + 1) 2 (k ny + 1) + n_p ny` (Q2: about `15 ny`). The Scott-Vogelius element's 34
+//! private dofs come right after its middle node column (half-bandwidth about `43 ny`; after
+//! the last column it would be `77 ny`), so its pressures precede the displacements of its
+//! last column: the inertia does not depend on the order (Sylvester), and the tests check
+//! that the stable states' negative pivots are exactly `n_p` with a bounded pivot growth.
 //!
 //! # Supports
 //! See [`FaceSupport`]. An end force on a `Bonded` or `Platen` face frees that face's axial
 //! plate dof (uniform `u_X` over the face) which then carries the force as its resultant;
 //! otherwise the plate is held (`u_X = 0`).
 
+pub mod alfeld;
 pub mod element;
 pub mod mesh;
 #[cfg(test)]
@@ -44,7 +54,7 @@ mod tests;
 use crate::band::BandMatrix;
 use crate::discretisation::{EvalError, Evaluation, Need};
 use crate::scene::End;
-use element::{Geometry, Reference, MAX_NL, MAX_NP, MAX_NU};
+use element::{Geometry, Reference, MAX_NL, MAX_NU};
 use serde::{Deserialize, Serialize};
 use softbeam_model::LawLimit;
 use thiserror::Error;
@@ -65,6 +75,12 @@ pub const fn max_elements(k: usize) -> usize {
         4 * MAX_ELEMENTS / (k * k)
     }
 }
+/// Largest number of private dofs of an element.
+const MAX_PRIVATE: usize = if alfeld::PRIVATE > element::MAX_NP {
+    alfeld::PRIVATE
+} else {
+    element::MAX_NP
+};
 /// Admissible slenderness `L / H`.
 pub const SLENDERNESS_RANGE: (f64, f64) = (1e-2, 1e4);
 /// Measured onsets of the Qk / P(k-1)-disc elements' spurious compressed-element
@@ -153,6 +169,31 @@ pub enum FaceSupport {
     MidpointPinned,
 }
 
+/// The element family of the strip's mesh of rectangles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StripElement {
+    /// Qk displacement with a discontinuous P(k-1) pressure on each rectangle
+    /// ([`element`], `k` = [`StripConfig::order`]); spurious compressed-element instabilities
+    /// past [`SPURIOUS_ONSET`].
+    #[default]
+    Quadrilateral,
+    /// Scott-Vogelius: P2 displacement with a discontinuous P1 pressure on the barycentric
+    /// split of each rectangle's two triangles ([`alfeld`]; `order` must be 2). No spurious
+    /// compressed-element instability, about 3 times the half-bandwidth of Q2.
+    ScottVogelius,
+}
+
+impl StripElement {
+    /// Its name in scene files, the CLI and records.
+    pub fn name(self) -> &'static str {
+        match self {
+            StripElement::Quadrilateral => "quadrilateral",
+            StripElement::ScottVogelius => "scott-vogelius",
+        }
+    }
+}
+
 /// A dead load on the strip (units of [`crate::scene`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -217,6 +258,9 @@ pub struct StripConfig {
     pub order: usize,
     /// Geometric grading towards bonded faces: longest / shortest element length (>= 1).
     pub grading: f64,
+    /// The element family (default: Qk / P(k-1)-disc quadrilaterals).
+    #[serde(default)]
+    pub element: StripElement,
 }
 
 impl StripConfig {
@@ -237,6 +281,7 @@ impl StripConfig {
             ny,
             order: 2,
             grading: 1.0,
+            element: StripElement::Quadrilateral,
         }
     }
 
@@ -329,6 +374,8 @@ struct Elem {
     x0: f64,
     /// Row across the thickness (`0..ny`, from the bottom face).
     row: usize,
+    /// Scott-Vogelius: the diagonal from `(1, 0)` to `(0, 1)` ([`alfeld::Reference::flipped`]).
+    flipped: bool,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -349,12 +396,17 @@ pub struct StripDiscretisation {
     ys: Vec<f64>,
     /// Element node lists, `(k + 1)^2` per element.
     conn: Vec<usize>,
-    /// Element pressure dofs, `k (k + 1) / 2` per element.
+    /// Element-private dofs (Qk: the `k (k + 1) / 2` pressure coefficients; Scott-Vogelius:
+    /// [`alfeld::PRIVATE`], the inner nodes' displacements then the pressures), per element.
     pconn: Vec<usize>,
+    /// Private dofs per element.
+    npe: usize,
     node_map: Vec<[DofMap; 2]>,
     node_offset: Vec<[f64; 2]>,
     elements: Vec<Elem>,
     reference: Reference,
+    /// The Scott-Vogelius tables (diagonal not flipped, flipped).
+    alfeld: Option<Box<[alfeld::Reference; 2]>>,
     ndof: usize,
     kd: usize,
     np: usize,
@@ -415,7 +467,17 @@ impl StripDiscretisation {
         let nx = check_count("nx (elements along)", c.nx, 1, MAX_ALONG)?;
         let ny = check_count("ny (thickness elements)", c.ny, 1, MAX_ACROSS)?;
         let k = check_count("order", c.order, 2, element::MAX_ORDER)?;
-        check_count("nx * ny", nx.saturating_mul(ny), 1, max_elements(k))?;
+        let sv = c.element == StripElement::ScottVogelius;
+        if sv && k != 2 {
+            return Err(StripError::OutOfRange {
+                name: "order",
+                value: k as f64,
+                range: "2 for the Scott-Vogelius element (P2 / P1-disc)".into(),
+            });
+        }
+        // The Scott-Vogelius element's band is about that of Q4.
+        let limit = max_elements(if sv { element::MAX_ORDER } else { k });
+        check_count("nx * ny", nx.saturating_mul(ny), 1, limit)?;
         if !(k * ny).is_multiple_of(2) {
             return Err(StripError::OutOfRange {
                 name: "ny (thickness elements)",
@@ -501,7 +563,8 @@ impl StripDiscretisation {
             .map(|j| (j as f64 / (k * ny) as f64 - 0.5) / s)
             .collect();
         let (ncol, nrow) = (k * nx + 1, k * ny + 1);
-        let (nn, npe) = (element::nodes(k), element::np(k));
+        let nn = element::nodes(k);
+        let npe = if sv { alfeld::PRIVATE } else { element::np(k) };
         let node = |col: usize, row: usize| col * nrow + row;
         let mut node_map: Vec<[DofMap; 2]> = vec![[Vec::new(), Vec::new()]; ncol * nrow];
         let mut node_offset = vec![[0.0; 2]; ncol * nrow];
@@ -581,9 +644,16 @@ impl StripDiscretisation {
                     }
                 }
             }
-            // Pressure dofs of the elements whose last node column this is.
-            if col >= k && col % k == 0 {
-                let e = col / k - 1;
+            // Private dofs of the elements whose last node column this is (Qk); of those
+            // whose middle node column this is (Scott-Vogelius: its 34 private dofs per
+            // element would otherwise lie between the next element's first two columns,
+            // 80 ny instead of 46 ny of half-bandwidth).
+            let owner = if sv {
+                (col % 2 == 1).then_some(col / 2)
+            } else {
+                (col >= k && col % k == 0).then(|| col / k - 1)
+            };
+            if let Some(e) = owner {
                 for r in 0..ny {
                     let first = (e * ny + r) * npe;
                     for slot in pconn[first..first + npe].iter_mut() {
@@ -628,6 +698,8 @@ impl StripDiscretisation {
                     },
                     x0: xb[e],
                     row: r,
+                    // Diagonals mirrored about the midline and mid-span: a symmetric mesh.
+                    flipped: (2 * r >= ny) != (2 * e >= nx),
                 });
             }
         }
@@ -637,13 +709,16 @@ impl StripDiscretisation {
             ys,
             conn,
             pconn,
+            npe,
             node_map,
             node_offset,
             elements,
             reference: Reference::new(k),
+            alfeld: sv
+                .then(|| Box::new([alfeld::Reference::new(false), alfeld::Reference::new(true)])),
             ndof,
             kd,
-            np: npe * nx * ny,
+            np: if sv { alfeld::NP } else { npe } * nx * ny,
             fixed: LoadSet::default(),
             scaled: LoadSet::default(),
         };
@@ -711,7 +786,22 @@ impl StripDiscretisation {
 
     /// Global pressure dofs of every element (element `e * ny + r`, `r` across).
     pub fn pressure_dofs(&self) -> impl Iterator<Item = &[usize]> + '_ {
-        self.pconn.chunks(element::np(self.config.order))
+        let first = if self.alfeld.is_some() {
+            alfeld::FIRST_PRESSURE
+        } else {
+            0
+        };
+        self.pconn.chunks(self.npe).map(move |c| &c[first..])
+    }
+
+    /// The element family.
+    pub fn element(&self) -> StripElement {
+        self.config.element
+    }
+
+    /// The Scott-Vogelius tables of an element.
+    fn alfeld_of(&self, el: &Elem) -> Option<&alfeld::Reference> {
+        self.alfeld.as_ref().map(|r| &r[el.flipped as usize])
     }
 
     /// The displacement degree `k` of the elements.
@@ -723,8 +813,9 @@ impl StripDiscretisation {
         &self.conn[el.first_node..el.first_node + element::nodes(self.config.order)]
     }
 
+    /// The element's private dofs (see `pconn`).
     fn pdofs_of(&self, el: &Elem) -> &[usize] {
-        &self.pconn[el.first_pressure..el.first_pressure + element::np(self.config.order)]
+        &self.pconn[el.first_pressure..el.first_pressure + self.npe]
     }
 
     fn node_index(&self, col: usize, row: usize) -> usize {
@@ -797,11 +888,34 @@ impl StripDiscretisation {
         }
         for el in &self.elements {
             let (hx, hy) = (el.geo.hx, el.geo.hy);
+            let pd = self.pdofs_of(el);
+            if let Some(r) = self.alfeld_of(el) {
+                // Inner nodes' displacements; each triangle's linear pressure from its
+                // vertex values (`c0` the mean, `c1 = p1 - p0`, `c2 = p2 - p0`).
+                let at =
+                    |x: [f64; 2]| (el.x0 + x[0] * hx, self.ys[0] + hy * (el.row as f64 + x[1]));
+                for (b, x) in r.node_xi[alfeld::GRID_NODES..].iter().enumerate() {
+                    let (xx, yy) = at(*x);
+                    let v = disp(xx, yy);
+                    u[pd[2 * b]] = v[0];
+                    u[pd[2 * b + 1]] = v[1];
+                }
+                for (t, nodes) in r.tri.iter().enumerate() {
+                    let pv: [f64; 3] = std::array::from_fn(|i| {
+                        let (xx, yy) = at(r.node_xi[nodes[i]]);
+                        pressure(xx, yy)
+                    });
+                    let c = &pd[alfeld::FIRST_PRESSURE + 3 * t..];
+                    u[c[0]] = (pv[0] + pv[1] + pv[2]) / 3.0 - 1.0;
+                    u[c[1]] = pv[1] - pv[0];
+                    u[c[2]] = pv[2] - pv[0];
+                }
+                continue;
+            }
             let xc = el.x0 + hx / 2.0;
             let yc = self.ys[0] + hy * (el.row as f64 + 0.5);
             let p0 = pressure(xc, yc);
             // Constant and linear Legendre coefficients; the higher ones stay 0.
-            let pd = self.pdofs_of(el);
             u[pd[0]] = p0 - 1.0;
             u[pd[1]] = 0.5 * (pressure(xc + hx / 2.0, yc) - pressure(xc - hx / 2.0, yc));
             u[pd[2]] = 0.5 * (pressure(xc, yc + hy / 2.0) - pressure(xc, yc - hy / 2.0));
@@ -809,24 +923,34 @@ impl StripDiscretisation {
         u
     }
 
-    fn gather(&self, el: &Elem, u: &[f64]) -> ([f64; MAX_NU], [f64; MAX_NP]) {
+    fn gather(&self, el: &Elem, u: &[f64]) -> ([f64; MAX_NU], [f64; MAX_PRIVATE]) {
         let mut ue = [0.0; MAX_NU];
         for (a, &n) in self.nodes_of(el).iter().enumerate() {
             let d = self.nodal(u, n);
             ue[2 * a] = d[0];
             ue[2 * a + 1] = d[1];
         }
-        // The first pressure dof is `pi - 1`: the zero vector is the stress-free reference.
-        let mut pe = [0.0; MAX_NP];
+        // The first (mean) pressure dof is `pi - 1`: the zero vector is the stress-free
+        // reference; Scott-Vogelius: that of each triangle.
+        let mut pe = [0.0; MAX_PRIVATE];
         for (slot, &g) in pe.iter_mut().zip(self.pdofs_of(el)) {
             *slot = u[g];
         }
-        pe[0] += 1.0;
+        if self.alfeld.is_some() {
+            for t in 0..alfeld::TRIANGLES {
+                pe[alfeld::FIRST_PRESSURE + 3 * t] += 1.0;
+            }
+        } else {
+            pe[0] += 1.0;
+        }
         (ue, pe)
     }
 
     fn limit(&self, ie: usize, el: &Elem, point: usize, det: f64) -> EvalError {
-        let xi = self.reference.xi[point];
+        let x = match self.alfeld_of(el) {
+            Some(r) => el.x0 + r.xi[point] * el.geo.hx,
+            None => el.x0 + (self.reference.xi[point] + 1.0) * el.geo.hx / 2.0,
+        };
         let limit = if det.is_finite() {
             LawLimit::NonPositiveStretch { a: det }
         } else {
@@ -837,7 +961,7 @@ impl StripDiscretisation {
         };
         EvalError {
             element: ie,
-            x: el.x0 + (xi + 1.0) * el.geo.hx / 2.0,
+            x,
             limit,
         }
     }
@@ -854,26 +978,31 @@ impl StripDiscretisation {
         };
         let mut energy = 0.0;
         let order = self.config.order;
-        let (nu, nl) = (element::nu(order), element::nl(order));
+        let nu = element::nu(order);
+        let nl = if self.alfeld.is_some() {
+            alfeld::NL
+        } else {
+            element::nl(order)
+        };
         let mut ge_buf = [0.0; MAX_NL];
         let mut ke_buf = vec![0.0; MAX_NL * MAX_NL];
         let ge = &mut ge_buf[..nl];
         let ke = &mut ke_buf[..nl * nl];
-        let mut pmap = [(0usize, 1.0f64); MAX_NP];
+        let mut pmap = [(0usize, 1.0f64); MAX_PRIVATE];
         for (ie, el) in self.elements.iter().enumerate() {
             let (ue, pe) = self.gather(el, u);
             ge.iter_mut().for_each(|v| *v = 0.0);
             if need.tangent {
                 ke.iter_mut().for_each(|v| *v = 0.0);
             }
-            energy += element::evaluate(
-                &self.reference,
-                &el.geo,
-                &ue,
-                &pe,
+            let (ge_in, ke_in) = (
                 need.residual.then_some(&mut *ge),
                 need.tangent.then_some(&mut *ke),
-            )
+            );
+            energy += match self.alfeld_of(el) {
+                Some(r) => alfeld::evaluate(r, &el.geo, &ue, &pe, ge_in, ke_in),
+                None => element::evaluate(&self.reference, &el.geo, &ue, &pe, ge_in, ke_in),
+            }
             .map_err(|inv| self.limit(ie, el, inv.point, inv.det))?;
             for (slot, &g) in pmap.iter_mut().zip(self.pdofs_of(el)) {
                 slot.0 = g;
@@ -958,14 +1087,18 @@ impl StripDiscretisation {
 
     /// The compressive strain past which this mesh's elements may have spurious
     /// compressed-element modes: [`spurious_onset_strain`] at the degree and the smallest
-    /// element aspect `hx / hy` of the mesh.
-    pub fn spurious_onset_strain(&self) -> f64 {
+    /// element aspect `hx / hy` of the mesh; `None` for the Scott-Vogelius element, which has
+    /// none ([`alfeld`]).
+    pub fn spurious_onset_strain(&self) -> Option<f64> {
+        if self.alfeld.is_some() {
+            return None;
+        }
         let aspect = self
             .elements
             .iter()
             .map(|e| e.geo.hx / e.geo.hy)
             .fold(f64::INFINITY, f64::min);
-        spurious_onset_strain(self.config.order, aspect)
+        Some(spurious_onset_strain(self.config.order, aspect))
     }
 
     /// The smallest principal stretch of `F` over every Gauss point of the mesh (1 in the
@@ -974,8 +1107,11 @@ impl StripDiscretisation {
         self.elements
             .iter()
             .map(|el| {
-                let (ue, _) = self.gather(el, u);
-                element::min_principal_stretch(&self.reference, &el.geo, &ue)
+                let (ue, pe) = self.gather(el, u);
+                match self.alfeld_of(el) {
+                    Some(r) => alfeld::min_principal_stretch(r, &el.geo, &ue, &pe),
+                    None => element::min_principal_stretch(&self.reference, &el.geo, &ue),
+                }
             })
             .fold(f64::INFINITY, f64::min)
     }
@@ -1045,6 +1181,8 @@ impl StripDiscretisation {
         let simpson = newton_cotes(k);
         let (gx, gw) = crate::quadrature::gauss_legendre(k + 1);
         let hy = 1.0 / (s * self.config.ny as f64);
+        // Loads on the Scott-Vogelius element's inner nodes: (global dof, value).
+        let mut inner: Vec<(usize, f64)> = Vec::new();
         for (load, fx) in &self.config.loads {
             if *fx != fixed {
                 continue;
@@ -1087,6 +1225,29 @@ impl StripDiscretisation {
                         }
                     }
                 }
+                StripLoad::Body { q } if self.alfeld.is_some() => {
+                    // s q int int N dX dY with the split's P2 weights; the inner nodes'
+                    // share goes straight to their private dofs.
+                    for el in &self.elements {
+                        let Some(r) = self.alfeld_of(el) else {
+                            continue;
+                        };
+                        let nodes = self.nodes_of(el);
+                        let pd = self.pdofs_of(el);
+                        let area = s * el.geo.hx * el.geo.hy;
+                        for (a, wa) in r.load_weights.iter().enumerate() {
+                            let w = wa * area;
+                            if a < alfeld::GRID_NODES {
+                                f[nodes[a]][0] += q[0] * w;
+                                f[nodes[a]][1] += q[1] * w;
+                            } else {
+                                let b = a - alfeld::GRID_NODES;
+                                inner.push((pd[2 * b], q[0] * w));
+                                inner.push((pd[2 * b + 1], q[1] * w));
+                            }
+                        }
+                    }
+                }
                 StripLoad::Body { q } => {
                     // s q int int N dX dY: tensor weights per element.
                     for el in &self.elements {
@@ -1104,6 +1265,9 @@ impl StripDiscretisation {
             }
         }
         let mut global = vec![0.0; self.ndof];
+        for (g, v) in inner {
+            global[g] += v;
+        }
         let mut constant = 0.0;
         for (n, fv) in f.iter().enumerate() {
             for (k, fk) in fv.iter().enumerate() {

@@ -107,6 +107,19 @@ fn residual_and_tangent_match_finite_differences() {
             0.0,
         ));
     }
+    // The Scott-Vogelius macro element on the same problems (its inner nodes and six
+    // triangles' pressures; body and face loads on its own weights).
+    let sv = |c: &StripConfig| StripConfig {
+        element: StripElement::ScottVogelius,
+        ..c.clone()
+    };
+    cases.push((StripDiscretisation::new(&sv(&cant)).unwrap(), 0.7));
+    cases.push((StripDiscretisation::new(&sv(&platen)).unwrap(), 0.3));
+    cases.push((StripDiscretisation::new(&sv(&pinned)).unwrap(), 0.2));
+    cases.push((
+        StripDiscretisation::with_platen_angles(&sv(&rotated), [-0.05, 0.075]).unwrap(),
+        0.0,
+    ));
     for (i, (d, p)) in cases.iter().enumerate() {
         let u = wavy(d, 0.05);
         let (er, ek) = fd_check(d, &u, *p, 1e-6);
@@ -184,9 +197,20 @@ fn homogeneous_compression_and_tension_are_exact() {
     // P / (mu B H) = a^-3 - a (compression positive), theory Sec. 14. The discrete state is
     // exact (Qk contains the linear field, P(k-1) the constant pressure), so the residual is
     // at round-off: entries are sums of O(10) terms of size <= s |P| h ~ 1, hence 1e-13.
-    for (s, order) in [(0.5, 2), (3.0, 2), (3.0, 3), (0.5, 4), (3.0, 4)] {
+    let sv = StripElement::ScottVogelius;
+    let q = StripElement::Quadrilateral;
+    for (s, order, element) in [
+        (0.5, 2, q),
+        (3.0, 2, q),
+        (3.0, 3, q),
+        (0.5, 4, q),
+        (3.0, 4, q),
+        (0.5, 2, sv),
+        (3.0, 2, sv),
+    ] {
         let c = StripConfig {
             order,
+            element,
             ..StripConfig::platen_column(s, 3, 2)
         };
         let d = StripDiscretisation::new(&c).unwrap();
@@ -202,13 +226,16 @@ fn homogeneous_compression_and_tension_are_exact() {
             // mild compression, below the first critical strain of the slab).
             if a > 0.9 {
                 let un = newton(&d, vec![0.0; d.ndof()], p, 1e-13).unwrap();
+                // Newton stops at |R| <= 1e-13; the state error is that times |K^-1|, which
+                // the Scott-Vogelius element's small triangles make about 20 times larger
+                // (measured 1.7e-12 in tip_x at s 0.5; Q2: < 1e-12): 1e-11, as the state.
                 let m = d.measures(&un);
                 assert!(
-                    (1.0 + m.tip_x - a).abs() < 1e-12,
+                    (1.0 + m.tip_x - a).abs() < 1e-11,
                     "s {s} a {a}: tip_x {}",
                     m.tip_x
                 );
-                assert!(m.end_shortening - (1.0 - a) < 1e-12 && m.tip_y.abs() < 1e-12);
+                assert!(m.end_shortening - (1.0 - a) < 1e-11 && m.tip_y.abs() < 1e-11);
                 let err = un
                     .iter()
                     .zip(&u)
@@ -676,8 +703,29 @@ fn cantilever(
     load_ei: f64,
     steps: usize,
 ) -> StripMeasures {
+    cantilever_of(
+        StripElement::Quadrilateral,
+        s,
+        nx,
+        ny,
+        grading,
+        load_ei,
+        steps,
+    )
+}
+
+fn cantilever_of(
+    element: StripElement,
+    s: f64,
+    nx: usize,
+    ny: usize,
+    grading: f64,
+    load_ei: f64,
+    steps: usize,
+) -> StripMeasures {
     let mut c = StripConfig::new(s, FaceSupport::Bonded, FaceSupport::Free, nx, ny);
     c.grading = grading;
+    c.element = element;
     c.loads.push((
         StripLoad::EndForce {
             end: End::Right,
@@ -911,7 +959,9 @@ fn no_spurious_mode_before_the_tabulated_onset() {
             ..StripConfig::platen_column(s, nx, ny)
         };
         let d = StripDiscretisation::new(&c).unwrap();
-        let onset = d.spurious_onset_strain();
+        let onset = d
+            .spurious_onset_strain()
+            .expect("a quadrilateral mesh has an onset");
         let slabs: Vec<f64> = (1..=200).map(|n| slab(s, n)).collect();
         let count = |e: f64| slabs.iter().filter(|x| **x < e * 1.02).count();
         let index = |e: f64| {
@@ -946,5 +996,173 @@ fn newton_cotes_weights_are_the_integrals_of_the_lagrange_basis() {
         for (a, b) in w.iter().zip(newton_cotes(k)) {
             assert!((a - b).abs() < 1e-15, "k {k}: {a} vs {b}");
         }
+    }
+}
+
+/// The stability index of the platen column's exact homogeneous state at compressive strain
+/// `e`: negative `LDL^T` pivots less the `n_p` owed to the multiplier.
+fn homogeneous_index(d: &StripDiscretisation, e: f64) -> usize {
+    let a = 1.0 - e;
+    let (neg, _) = pivots(d, &homogeneous(d, a), a.powi(-3) - a);
+    neg - d.constraint_count()
+}
+
+fn scott_vogelius(s: f64, nx: usize, ny: usize) -> StripDiscretisation {
+    StripDiscretisation::new(&StripConfig {
+        element: StripElement::ScottVogelius,
+        ..StripConfig::platen_column(s, nx, ny)
+    })
+    .unwrap()
+}
+
+#[test]
+fn scott_vogelius_has_no_spurious_compressed_mode() {
+    // The homogeneous column's discrete admissible increments are exact ones (alfeld module
+    // documentation), so its index never exceeds the slab's count of modes below the strain;
+    // scanned in steps of 0.005 to 0.45 (Biot's surface instability is at 0.456). The same
+    // scan on Q2 meshes of these aspects exceeds the count from 0.2275 (aspect 1) and
+    // 0.1975 (aspect 1/2) on: the check can fail, and does for the quadrilaterals.
+    for (s, nx, ny) in [(5.0, 10usize, 2usize), (2.0, 8, 2), (3.0, 3, 2)] {
+        let d = scott_vogelius(s, nx, ny);
+        assert_eq!(d.spurious_onset_strain(), None);
+        let slabs: Vec<f64> = (1..=400).map(|n| slab(s, n)).collect();
+        for i in 1..=90 {
+            let e = 0.005 * i as f64;
+            let count = slabs.iter().filter(|x| **x < e).count();
+            let index = homogeneous_index(&d, e);
+            assert!(
+                index <= count,
+                "L/H {s} {nx} x {ny} at {e}: index {index} > {count}"
+            );
+        }
+    }
+    let q2 = StripDiscretisation::new(&StripConfig::platen_column(5.0, 10, 2)).unwrap();
+    let e = 0.2275 + 0.04;
+    let count = (1..=400).filter(|&n| slab(5.0, n) < e).count();
+    assert!(
+        homogeneous_index(&q2, e) > count,
+        "Q2 10 x 2 has its spurious mode at {e}"
+    );
+}
+
+/// The strain at which the platen column's index first reaches `n` on `[lo, hi]`, by
+/// bisection on the index (to 1e-13).
+fn index_rise(d: &StripDiscretisation, n: usize, mut lo: f64, mut hi: f64) -> f64 {
+    assert!(homogeneous_index(d, lo) < n && homogeneous_index(d, hi) >= n);
+    while hi - lo > 1e-13 {
+        let mid = 0.5 * (lo + hi);
+        if homogeneous_index(d, mid) >= n {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Relative error of the Scott-Vogelius platen column's mode-`n` critical load against the
+/// slab on the mesh `hx = hy = H / m`.
+fn sv_slab_load_error(s: f64, n: u32, m: usize) -> f64 {
+    let nx = (m as f64 * s).round() as usize;
+    let d = scott_vogelius(s, nx, m);
+    let es = slab(s, n);
+    let e = index_rise(&d, n as usize, 0.5 * es, 0.455);
+    (load_of(e) - load_of(es)) / load_of(es)
+}
+
+#[test]
+fn scott_vogelius_critical_loads_are_upper_bounds_converging_at_order_3_to_4() {
+    // The platen column at L/H = 2, mode 1, on H/2 and H/4 (4 x 2, 8 x 4 macro elements):
+    // the discrete admissible increments of the homogeneous column are exact ones (alfeld
+    // module documentation), so both loads lie above the slab's; P2 eigenvalues converge as
+    // h^4, observed 3.2 at these meshes (3.4, 3.6 on H/8, H/16: 8.9e-4, 7.2e-5, see
+    // explore_scott_vogelius_slab), so 2.5..4.5 brackets it and rejects both a first-order
+    // (locking) and a wrong-sign result.
+    let e2 = sv_slab_load_error(2.0, 1, 2);
+    let e4 = sv_slab_load_error(2.0, 1, 4);
+    let rate = (e2 / e4).log2();
+    assert!(e2 > 0.0 && e4 > 0.0, "upper bounds: {e2:e}, {e4:e}");
+    assert!(
+        (2.5..4.5).contains(&rate),
+        "order {rate} ({e2:e} -> {e4:e})"
+    );
+}
+
+#[test]
+#[ignore = "exploration: Scott-Vogelius convergence to the slab"]
+fn explore_scott_vogelius_slab() {
+    for (s, n) in [(2.0, 2u32), (2.0, 3), (3.0, 3)] {
+        let mut prev = None;
+        for m in [4usize, 8] {
+            let t = std::time::Instant::now();
+            let e = sv_slab_load_error(s, n, m);
+            let rate = prev.map(|p: f64| (p / e).abs().log2());
+            println!(
+                "L/H {s} mode {n} H/{m}: load error {e:.3e} rate {rate:?} ({:.2} s)",
+                t.elapsed().as_secs_f64()
+            );
+            prev = Some(e);
+        }
+    }
+}
+
+#[test]
+#[ignore = "exploration"]
+fn explore_sv_scan() {
+    let s = 2.0;
+    let es = slab(s, 1);
+    for (nx, ny) in [(4usize, 2usize), (8, 4), (16, 8)] {
+        let d = scott_vogelius(s, nx, ny);
+        let q = StripDiscretisation::new(&StripConfig::platen_column(s, nx, ny)).unwrap();
+        for f in [0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.4] {
+            let e = es * f;
+            let a = 1.0 - e;
+            let p = (1.0 - a.powi(4)) / a.powi(3);
+            let (l, i) = constrained_eigen(&d, &homogeneous(&d, a), p);
+            let (lq, iq) = constrained_eigen(&q, &homogeneous(&q, a), p);
+            println!("{nx}x{ny} e/es {f}: sv {l:.3e} {i}  q2 {lq:.3e} {iq}");
+        }
+    }
+}
+
+#[test]
+#[ignore = "exploration"]
+fn explore_sv_meshes() {
+    let s = 2.0;
+    for n in [2u32] {
+        let es = slab(s, n);
+        for (nx, ny) in [(4usize, 8usize), (4, 16), (8, 16)] {
+            let t = std::time::Instant::now();
+            let d = scott_vogelius(s, nx, ny);
+            let hi = 0.4555;
+            let r = if homogeneous_index(&d, hi) >= n as usize {
+                let e = index_rise(&d, n as usize, 0.5 * es, hi);
+                format!("{:.3e}", (load_of(e) - load_of(es)) / load_of(es))
+            } else {
+                "beyond".into()
+            };
+            println!(
+                "mode {n} {nx}x{ny} ndof {} kd {}: {r} ({:.2} s)",
+                d.ndof(),
+                d.bandwidth(),
+                t.elapsed().as_secs_f64()
+            );
+        }
+    }
+}
+
+#[test]
+#[ignore = "exploration"]
+fn explore_sv_cantilever() {
+    for (e, nx, ny) in [
+        (StripElement::Quadrilateral, 40usize, 8usize),
+        (StripElement::ScottVogelius, 20, 4),
+        (StripElement::ScottVogelius, 40, 8),
+    ] {
+        let m = cantilever_of(e, 5.0, nx, ny, 8.0, 2.0, 10);
+        println!(
+            "{e:?} {nx}x{ny}: {:.6} {:.6} {:.6}",
+            m.tip_x, m.tip_y, m.tip_rotation
+        );
     }
 }

@@ -52,6 +52,7 @@ def critical(
     elements: int | None = None,
     order: int | None = None,
     thickness_elements: int | None = None,
+    strip_element: str | None = None,
 ) -> Dict[str, Any]:
     """Critical load of the straight column: the fields of ``softbeam critical --format json``.
 
@@ -62,11 +63,22 @@ def critical(
     ``model="plane-strain"`` is the 2-D strip (always discrete; ``order`` 2..4 is its element
     degree, ``thickness_elements`` its elements across; without it the search starts on 4
     and doubles them, up to 16, while the point found lies past the mesh's spurious onset; the
-    result's ``thickness_elements`` names the mesh used).
+    result's ``thickness_elements`` names the mesh used). ``strip_element``:
+    ``"quadrilateral"`` (the default, Qk / P(k-1)-disc) or ``"scott-vogelius"`` (P2 / P1-disc on
+    split triangles, order 2: no spurious modes, upper bounds between platens, 8 across unless
+    given, less accurate per unknown); the result's ``strip_element`` names it.
     ``critical_load`` is P/(mu B H) (compression positive), ``error_vs_slab`` = P/P_slab - 1.
     """
     return _softbeam.critical(
-        model, bc, float(slenderness), int(mode), method, elements, order, thickness_elements
+        model,
+        bc,
+        float(slenderness),
+        int(mode),
+        method,
+        elements,
+        order,
+        thickness_elements,
+        strip_element,
     )
 
 
