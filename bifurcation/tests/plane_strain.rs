@@ -1,6 +1,7 @@
 //! The plane-strain strip driven by the unchanged solvers of this crate (issue 10).
 
 use softbeam_bifurcation::critical::{critical_points, CriticalOptions};
+use softbeam_incremental::strip::StripElement;
 use softbeam_incremental::{
     solve, Discretisation, End, Linearisation, Load, LoadKind, NewtonOptions, Resolution, Scene,
     Stats, StripResolution, Support,
@@ -10,6 +11,10 @@ use softbeam_model::slab::slab_critical;
 use softbeam_model::LawKind;
 
 fn platen_column(s: f64, nx: usize, ny: usize) -> Discretisation {
+    platen_column_of(StripElement::Quadrilateral, s, nx, ny)
+}
+
+fn platen_column_of(element: StripElement, s: f64, nx: usize, ny: usize) -> Discretisation {
     let sc = Scene {
         law: LawKind::Timoshenko,
         slenderness: s,
@@ -29,7 +34,7 @@ fn platen_column(s: f64, nx: usize, ny: usize) -> Discretisation {
         StripResolution {
             thickness_elements: ny,
             grading: 1.0,
-            ..Default::default()
+            element,
         },
     )
     .unwrap()
@@ -326,4 +331,47 @@ fn past_the_spurious_onset_only_the_strips_index_rises_on_the_post_buckled_plate
         }
     }
     assert!(risen >= 3, "{risen} points with a risen index");
+}
+
+#[test]
+fn the_scott_vogelius_strip_stays_stable_on_the_post_buckled_platen_column() {
+    // The same column and branch as above on 40 x 2 elements (aspect 0.5). Q2 there: 8 of 31
+    // points have a risen index (its spurious modes, from strain 0.1975); the Scott-Vogelius
+    // element has none (theory Sec. 14.1), so its index stays 0 (the sway branch of the
+    // elastica is stable) while the largest compressive strain reaches 0.38 (measured 0.384),
+    // and it reports no onset, so the scene layer labels every point.
+    use softbeam_bifurcation::continuation::{
+        fundamental_critical_state, switch_from_critical, ContinuationOptions,
+    };
+    let opts = ContinuationOptions {
+        max_points: 31,
+        ..Default::default()
+    };
+    let branch = |e| {
+        let d = platen_column_of(e, 10.0, 40, 2);
+        let crit = fundamental_critical_state(&d, 1).unwrap();
+        let br = switch_from_critical(&d, &crit, 1.0, opts.clone())
+            .unwrap()
+            .run();
+        (d, br)
+    };
+    let (q2, qb) = branch(StripElement::Quadrilateral);
+    assert!(q2.spurious_onset_strain().is_some());
+    let risen = qb.points.iter().filter(|p| p.stability_index != Some(0));
+    assert!(
+        risen.count() >= 3,
+        "Q2 has its spurious modes on this branch"
+    );
+    let (sv, br) = branch(StripElement::ScottVogelius);
+    assert_eq!(sv.spurious_onset_strain(), None);
+    assert_eq!(br.points.len(), 31);
+    let mut strain = 0.0f64;
+    for pt in &br.points {
+        assert_eq!(pt.stability_index, Some(0), "at p = {}", pt.p);
+        strain = strain.max(sv.max_compressive_strain(&pt.u).unwrap());
+    }
+    assert!(
+        strain > 0.35,
+        "the branch reaches past every Q2 onset: {strain}"
+    );
 }

@@ -169,6 +169,66 @@ fn bad_plane_strain_input_exits_2_naming_the_key() {
             .replace("thickness_elements = 2", "grading = 8.0"),
         "resolution.grading",
     );
+    // The element family: a name it does not know, an order it does not have, a beam law.
+    let sv = |order: &str, law: &str| {
+        with(
+            "order = 2 ",
+            &format!("strip_element = \"scott-vogelius\"\norder = {order} "),
+        )
+        .replace("law = \"plane-strain\"", law)
+        .replace("thickness_elements = 2", "thickness_elements = 4")
+    };
+    assert_key_error(
+        &with("order = 2 ", "strip_element = \"triangle\"\norder = 2 "),
+        "resolution.strip_element",
+    );
+    assert_key_error(&sv("3", "law = \"plane-strain\""), "resolution.order");
+    assert_key_error(
+        &sv("2", "law = \"timoshenko\"")
+            .replace("thickness_elements = 4\n", "")
+            .replace("thickness_elements = 4 ", ""),
+        "resolution.strip_element",
+    );
+}
+
+#[test]
+fn a_scott_vogelius_post_buckling_scene_labels_every_point() {
+    // The platen column L/H = 10 post-buckled on 40 x 2 elements, 31 points: with Q2 the
+    // points past its onset (strain 0.1975, from step 21) have no stability label and the
+    // note says why; with resolution.strip_element = "scott-vogelius" (no spurious modes,
+    // theory Sec. 14.1) every point is labelled stable and there is no note (measured: the
+    // largest compressive strain reaches 0.384; bifurcation/tests/plane_strain.rs).
+    let q2 = "[beam]\nlaw = \"plane-strain\"\nslenderness = 10.0\n[supports]\nleft = \"platen\"\n\
+              right = \"platen\"\n[[load]]\nkind = \"end-force\"\nat = \"right\"\n\
+              direction = [-1.0, 0.0]\n[analysis]\nkind = \"post-buckling\"\nmax_points = 31\n\
+              [resolution]\nelements = 40\nthickness_elements = 2\n";
+    let run = |scene: &str| -> serde_json::Value {
+        let dir = std::env::temp_dir().join(format!("softbeam-pssv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("s{}.toml", scene.len()));
+        std::fs::write(&path, scene).unwrap();
+        let v = serde_json::from_str(&ok_stdout(&[
+            "run",
+            path.to_str().unwrap(),
+            "--format",
+            "json",
+        ]))
+        .unwrap();
+        std::fs::remove_file(&path).ok();
+        v
+    };
+    let stable = |v: &serde_json::Value| -> Vec<serde_json::Value> {
+        let r = v["records"].as_array().unwrap();
+        r.iter().map(|x| x["stable"].clone()).collect()
+    };
+    let q = run(q2);
+    assert!(stable(&q).iter().any(|s| s.is_null()), "{q}");
+    assert!(q["note"].as_str().unwrap().contains("spurious"), "{q}");
+    let v = run(&format!("{q2}strip_element = \"scott-vogelius\"\n"));
+    let labels = stable(&v);
+    assert_eq!(labels.len(), 31);
+    assert!(labels.iter().all(|s| s == true), "{v}");
+    assert!(v["note"].is_null(), "{v}");
 }
 
 #[test]

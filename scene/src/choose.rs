@@ -486,6 +486,11 @@ impl Runner<'_> {
     /// The scene of the plane-strain strip at `nx x ny` elements of degree `order`.
     fn strip_variant(&self, nx: usize, ny: usize, order: usize) -> toml::Table {
         let mut t = self.variant((LawKind::TimoshenkoExact, Some((nx, order))));
+        // The reference levels are Q2 meshes (REFERENCE_LEVELS): the scene's element family,
+        // like its resolution, is the chooser's.
+        if let Some(toml::Value::Table(r)) = t.get_mut("resolution") {
+            r.remove("strip_element");
+        }
         set(
             &mut t,
             "beam",

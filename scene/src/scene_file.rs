@@ -304,6 +304,11 @@ pub struct ResolutionSpec {
     /// elements there (a mesh without a bonded face is uniform whatever this says).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grading: Option<f64>,
+    /// `plane-strain` only: the element family, `"quadrilateral"` (default: Qk / P(k-1)-disc)
+    /// or `"scott-vogelius"` (P2 / P1-disc on split triangles, `order = 2`: no spurious
+    /// compressed-element modes, less accurate per unknown).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strip_element: Option<String>,
 }
 
 /// Accepted support names.
@@ -379,7 +384,13 @@ fn schema(path: &str) -> Option<&'static [&'static str]> {
             "max_step",
             "tolerance",
         ],
-        "resolution" => &["elements", "thickness_elements", "order", "grading"],
+        "resolution" => &[
+            "elements",
+            "thickness_elements",
+            "order",
+            "grading",
+            "strip_element",
+        ],
         _ => return None,
     })
 }
@@ -1089,7 +1100,32 @@ impl SceneFile {
                     "2..=4 for beam.law = \"plane-strain\" (Qk displacement, discontinuous P(k-1) pressure)",
                 ));
             }
-            let most = softbeam_incremental::strip::max_elements(order as usize);
+            use softbeam_incremental::strip::StripElement;
+            let element = match r.strip_element.as_deref().map(str::trim) {
+                None => StripElement::Quadrilateral,
+                Some(e) if e.eq_ignore_ascii_case("quadrilateral") => StripElement::Quadrilateral,
+                Some(e) if e.eq_ignore_ascii_case("scott-vogelius") => StripElement::ScottVogelius,
+                Some(e) => {
+                    return Err(invalid(
+                        "resolution.strip_element",
+                        format!("{e:?}"),
+                        "\"quadrilateral\" or \"scott-vogelius\"",
+                    ))
+                }
+            };
+            if element == StripElement::ScottVogelius && order != 2 {
+                return Err(invalid(
+                    "resolution.order",
+                    order,
+                    "2 for resolution.strip_element = \"scott-vogelius\" (P2 / P1-disc)",
+                ));
+            }
+            // The Scott-Vogelius element's band is about that of Q4.
+            let limit_order = match element {
+                StripElement::ScottVogelius => MAX_ORDER,
+                StripElement::Quadrilateral => order as usize,
+            };
+            let most = softbeam_incremental::strip::max_elements(limit_order);
             if nx.saturating_mul(ny) > most {
                 return Err(invalid(
                     "resolution.thickness_elements",
@@ -1130,7 +1166,7 @@ impl SceneFile {
             let strip = softbeam_incremental::StripResolution {
                 thickness_elements: ny,
                 grading,
-                ..Default::default()
+                element,
             };
             (nx, Some(strip))
         } else {
@@ -1146,6 +1182,13 @@ impl SceneFile {
                     "resolution.grading",
                     g,
                     "applies only to beam.law = \"plane-strain\" (beam elements are uniform)",
+                ));
+            }
+            if let Some(e) = &r.strip_element {
+                return Err(invalid(
+                    "resolution.strip_element",
+                    format!("{e:?}"),
+                    "applies only to beam.law = \"plane-strain\"",
                 ));
             }
             let elements = int_in(

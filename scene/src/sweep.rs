@@ -594,12 +594,13 @@ pub const TOLERANCE_COLUMNS: [&str; 10] = [
 
 /// Scene keys a sweep with a tolerance may not vary: the chooser sets them (and one sweep has
 /// one tolerance).
-pub const CHOSEN_KEYS: [&str; 6] = [
+pub const CHOSEN_KEYS: [&str; 7] = [
     "beam.law",
     "resolution",
     "resolution.elements",
     "resolution.order",
     "resolution.thickness_elements",
+    "resolution.strip_element",
     "analysis.tolerance",
 ];
 

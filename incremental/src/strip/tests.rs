@@ -1088,12 +1088,14 @@ fn scott_vogelius_critical_loads_are_upper_bounds_converging_at_order_3_to_4() {
     );
 }
 
+/// `cargo test --release -p softbeam-incremental --lib strip::tests::explore_scott -- --ignored --nocapture`
+/// (about a minute, most of it on H/16): the convergence table of theory Sec. 14.1.
 #[test]
 #[ignore = "exploration: Scott-Vogelius convergence to the slab"]
 fn explore_scott_vogelius_slab() {
-    for (s, n) in [(2.0, 2u32), (2.0, 3), (3.0, 3)] {
+    for (s, n) in [(2.0, 1u32)] {
         let mut prev = None;
-        for m in [4usize, 8] {
+        for m in [2usize, 4, 8, 16] {
             let t = std::time::Instant::now();
             let e = sv_slab_load_error(s, n, m);
             let rate = prev.map(|p: f64| (p / e).abs().log2());
@@ -1106,32 +1108,15 @@ fn explore_scott_vogelius_slab() {
     }
 }
 
+/// `cargo test --release -p softbeam-incremental --lib strip::tests::explore_sv_meshes -- --ignored --nocapture`
+/// (the L/H = 2 mode 2 figures of theory Sec. 14.1).
 #[test]
-#[ignore = "exploration"]
-fn explore_sv_scan() {
-    let s = 2.0;
-    let es = slab(s, 1);
-    for (nx, ny) in [(4usize, 2usize), (8, 4), (16, 8)] {
-        let d = scott_vogelius(s, nx, ny);
-        let q = StripDiscretisation::new(&StripConfig::platen_column(s, nx, ny)).unwrap();
-        for f in [0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.4] {
-            let e = es * f;
-            let a = 1.0 - e;
-            let p = (1.0 - a.powi(4)) / a.powi(3);
-            let (l, i) = constrained_eigen(&d, &homogeneous(&d, a), p);
-            let (lq, iq) = constrained_eigen(&q, &homogeneous(&q, a), p);
-            println!("{nx}x{ny} e/es {f}: sv {l:.3e} {i}  q2 {lq:.3e} {iq}");
-        }
-    }
-}
-
-#[test]
-#[ignore = "exploration"]
+#[ignore = "exploration: Scott-Vogelius meshes for L/H = 2, mode 2"]
 fn explore_sv_meshes() {
     let s = 2.0;
     for n in [2u32] {
         let es = slab(s, n);
-        for (nx, ny) in [(4usize, 8usize), (4, 16), (8, 16)] {
+        for (nx, ny) in [(8usize, 8usize), (8, 16)] {
             let t = std::time::Instant::now();
             let d = scott_vogelius(s, nx, ny);
             let hi = 0.4555;
@@ -1152,7 +1137,7 @@ fn explore_sv_meshes() {
 }
 
 #[test]
-#[ignore = "exploration"]
+#[ignore = "exploration: Scott-Vogelius against Q2 on the bonded cantilever"]
 fn explore_sv_cantilever() {
     for (e, nx, ny) in [
         (StripElement::Quadrilateral, 40usize, 8usize),
