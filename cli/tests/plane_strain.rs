@@ -419,6 +419,45 @@ fn the_scott_vogelius_strip_is_spurious_free_and_above_the_slab() {
 }
 
 #[test]
+fn a_bonded_corner_past_the_onset_is_not_verified_although_mid_span_is_below_it() {
+    // The bonded column L/H = 3 on 12 x 4 square Q2 elements (onset 0.2275): its first index
+    // rise is at mid-span strain 0.2261, just below the onset, but the corners of the bonded
+    // faces are compressed to 0.564 there (measured), where the elements' own modes can be
+    // what was found; no mesh up to 16 across has an onset that high (0.3725 at most), so it
+    // stays NOT verified after one search. A path labels its points by the same largest
+    // strain.
+    let clamped = |s: &str| -> serde_json::Value {
+        let args = [
+            "critical",
+            "--model",
+            "plane-strain",
+            "--bc",
+            "clamped",
+            "--slenderness",
+            s,
+            "--format",
+            "json",
+        ];
+        serde_json::from_str(&ok_stdout(&args)).unwrap()
+    };
+    let v = clamped("3");
+    let outcome = v["outcome"].as_str().unwrap();
+    assert!(
+        outcome.starts_with("NOT verified: mode 1 at compressive strain 0.56"),
+        "{outcome}"
+    );
+    assert!(outcome.contains("mid-span 0.226"), "{outcome}");
+    assert!(
+        outcome.contains("meshes tried (along x across): 12 x 4;"),
+        "{outcome}"
+    );
+    assert_eq!(v["thickness_elements"], 4);
+    // At L/H = 10 the corners stay far below the onset: ok on the default mesh.
+    let v = clamped("10");
+    assert_eq!(v["outcome"], "ok", "{v}");
+}
+
+#[test]
 fn strip_element_flag_is_checked_and_named() {
     let fails = |args: &[&str], needle: &str| {
         let o = bin(args);

@@ -284,10 +284,11 @@ pub const MAX_REFINED_THICKNESS_ELEMENTS: usize = 16;
 /// The strip column's critical load on the default mesh across the thickness
 /// ([`softbeam_incremental::StripResolution::default`], 4 elements), refined when needed.
 ///
-/// A point found past the mesh's spurious onset ([`strip_critical_note`]) can be the
-/// elements' own compressed-element instability. Those come before the strip's own mode, so
-/// the strip's point lies at a strain `e' >= e`, the found one's, and only a mesh whose
-/// onset exceeds `e` can verify it. The elements across the thickness are doubled until the
+/// A point found past the mesh's spurious onset ([`strip_critical_note`]: the largest
+/// compressive strain `e` of its state, at mid-span or, on a bonded face, at its corners) can
+/// be the elements' own compressed-element instability. Those come before the strip's own
+/// mode, so the strip's point lies further along the path, at a strain `e' >= e`, and only a
+/// mesh whose onset exceeds `e` can verify it. The elements across the thickness are doubled until the
 /// mesh's onset ([`softbeam_incremental::DiscreteProblem::spurious_onset_strain`]) exceeds `e`
 /// (elements longer along the axis than thick push it back: Q2 0.2275 at aspect 1, 0.3175 at
 /// 2, 0.3725 at 4), and the search is repeated, while the mesh stays within
@@ -317,11 +318,11 @@ pub fn evaluate_plane_strain_refining(
         let (mut record, past_onset) =
             strip_record(&d, bc, slenderness, mode, resolution, ny, QUAD)?;
         tried.push(format!("{nx} x {ny}"));
-        if !past_onset {
+        // The strain that passed the onset (the largest compressive one of the state).
+        let Some(found) = past_onset else {
             return Ok(record);
-        }
+        };
         // The first doubling whose onset lies past the point found.
-        let found = record.critical_strain.unwrap_or(f64::INFINITY);
         let mut next = 2 * ny;
         let refined = loop {
             match mesh(next) {
@@ -336,8 +337,8 @@ pub fn evaluate_plane_strain_refining(
                 record.outcome = format!(
                     "{}; meshes tried (along x across): {}; no mesh up to {nx} x {} within the \
                      strip's limits has an onset past {found:.4} (--strip-element \
-                     scott-vogelius has none: a spurious-free upper bound, about 1% high on \
-                     16 across)",
+                     scott-vogelius has none; between platens its loads are upper bounds, \
+                     e.g. +0.6% at L/H 2, mode 2, on 8 x 16)",
                     record.outcome,
                     tried.join(", "),
                     MAX_REFINED_THICKNESS_ELEMENTS
@@ -354,15 +355,36 @@ pub fn evaluate_plane_strain_refining(
 /// the element degree and shape, [`softbeam_incremental::strip::spurious_onset_strain`]):
 /// past it, not verified (the element's own compressed-element instability can be what was
 /// found). `None`: nothing to say.
-pub fn strip_critical_note(mode: usize, a: f64, onset: Option<f64>) -> Option<String> {
+///
+/// The strain compared is the larger of the mid-span strain `1 - a` and `largest`, the
+/// largest compressive principal strain of the critical state over the quadrature points
+/// ([`softbeam_incremental::DiscreteProblem::max_compressive_strain`]): the same measure as a
+/// path's labels. They are equal on the homogeneous platen column; at the bonded corners of
+/// a clamped column the local strain is several times the mid-span one (`L/H = 3` on 12 x 4:
+/// 0.564 against 0.226). Returns the note and the strain compared.
+pub fn strip_critical_note(
+    mode: usize,
+    a: f64,
+    largest: Option<f64>,
+    onset: Option<f64>,
+) -> Option<(String, f64)> {
     let onset = onset?;
-    (1.0 - a > onset).then(|| {
-        format!(
-            "NOT verified: mode {mode} at strain {:.4} > {onset:.3}: past it this mesh's \
-             elements have spurious compressed-element instabilities that can be what was \
-             found (README, known limits: elements longer along the axis than thick push it \
-             back)",
-            1.0 - a
+    let mid = 1.0 - a;
+    let e = largest.map_or(mid, |l| l.max(mid));
+    let at = if e > mid + 1e-4 {
+        format!("compressive strain {e:.4} (the largest at a quadrature point; mid-span {mid:.4})")
+    } else {
+        format!("strain {e:.4}")
+    };
+    (e > onset).then(|| {
+        (
+            format!(
+                "NOT verified: mode {mode} at {at} > {onset:.3}: past it this mesh's \
+                 elements have spurious compressed-element instabilities that can be what was \
+                 found (README, known limits: elements longer along the axis than thick push \
+                 it back)"
+            ),
+            e,
         )
     })
 }
@@ -440,7 +462,7 @@ fn strip_record(
     resolution: Resolution,
     thickness_elements: usize,
     element: StripElement,
-) -> Result<(Record, bool), DiscreteError> {
+) -> Result<(Record, Option<f64>), DiscreteError> {
     let (mut r, past_onset) =
         discrete_record(Model::PlaneStrain, d, bc, slenderness, mode, resolution)?;
     r.thickness_elements = Some(thickness_elements);
@@ -489,7 +511,8 @@ fn plane_strain_column(
 
 /// The record of the `mode`-th discrete critical load of `d` (a scan that ends without the
 /// mode is an outcome in the scan's words; a solver failure is [`DiscreteError::Solver`]),
-/// and whether its point lies past `d`'s spurious onset ([`strip_critical_note`]).
+/// and the strain by which its point lies past `d`'s spurious onset ([`strip_critical_note`];
+/// `None`: not past it).
 fn discrete_record(
     model: Model,
     d: &Discretisation,
@@ -497,9 +520,9 @@ fn discrete_record(
     slenderness: f64,
     mode: u32,
     resolution: Resolution,
-) -> Result<(Record, bool), DiscreteError> {
+) -> Result<(Record, Option<f64>), DiscreteError> {
     let finite = |x: f64| x.is_finite().then_some(x);
-    let mut past_onset = false;
+    let mut past_onset = None;
     let (stretch, strain, load, outcome) =
         match critical_points(d, mode as usize, &CriticalOptions::default()) {
             Ok(r) => match r.points.get(mode as usize - 1) {
@@ -515,10 +538,11 @@ fn discrete_record(
                         match strip_critical_note(
                             mode as usize,
                             c.stretch_mid,
+                            d.max_compressive_strain(&c.state),
                             d.spurious_onset_strain(),
                         ) {
-                            Some(note) => {
-                                past_onset = true;
+                            Some((note, e)) => {
+                                past_onset = Some(e);
                                 note
                             }
                             None => "ok".to_string(),

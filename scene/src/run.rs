@@ -515,8 +515,10 @@ impl Plan {
                     crate::critical::strip_critical_note(
                         i + 1,
                         c.stretch_mid,
+                        d.max_compressive_strain(&c.state),
                         d.spurious_onset_strain(),
                     )
+                    .map(|(note, _)| note)
                 })
             {
                 outcome = note;
