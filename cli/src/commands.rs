@@ -166,10 +166,15 @@ fn critical_table(c: &CriticalResult) -> String {
         c.law,
         c.slenderness,
         c.method,
-        c.elements.map_or_else(String::new, |n| format!(
-            " ({n} elements of order {})",
-            c.order.unwrap_or(0)
-        ))
+        match (c.elements, c.thickness_elements) {
+            (Some(n), Some(ny)) => format!(
+                " ({n} x {ny} {}elements of order {}, along x across)",
+                output::family_words(c.strip_element),
+                c.order.unwrap_or(0)
+            ),
+            (Some(n), None) => format!(" ({n} elements of order {})", c.order.unwrap_or(0)),
+            _ => String::new(),
+        }
     );
     for p in &c.points {
         s += &format!(

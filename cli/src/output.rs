@@ -32,16 +32,22 @@ pub fn table(r: &Record) -> String {
         match (r.elements, r.thickness_elements) {
             (Some(n), Some(ny)) => format!(
                 " ({n} x {ny} {}elements, along x across)",
-                if r.strip_element == Some("scott-vogelius") {
-                    "Scott-Vogelius "
-                } else {
-                    ""
-                }
+                family_words(r.strip_element)
             ),
             (Some(n), None) => format!(" ({n} elements)"),
             _ => String::new(),
         }
     )
+}
+
+/// The words a table puts before "elements" for a strip element family: the quadrilaterals
+/// are the default and go unnamed.
+pub fn family_words(strip_element: Option<&str>) -> &'static str {
+    if strip_element == Some("scott-vogelius") {
+        "Scott-Vogelius "
+    } else {
+        ""
+    }
 }
 
 /// Writes records as CSV (header + one row each) to `w`.

@@ -334,19 +334,24 @@ pub fn evaluate_plane_strain_refining(
         match refined {
             Some(finer) => (d, ny) = (finer, next),
             None => {
-                record.outcome = format!(
-                    "{}; meshes tried (along x across): {}; no mesh up to {nx} x {} within the \
-                     strip's limits has an onset past {found:.4} (--strip-element \
-                     scott-vogelius has none; between platens its loads are upper bounds, \
-                     e.g. +0.6% at L/H 2, mode 2, on 8 x 16)",
-                    record.outcome,
-                    tried.join(", "),
-                    MAX_REFINED_THICKNESS_ELEMENTS
-                );
+                record.outcome = refinement_exhausted(&record.outcome, &tried, nx, found);
                 return Ok(record);
             }
         }
     }
+}
+
+/// The outcome of a refinement across the thickness that found no mesh with an onset past
+/// the strain `found`: the last search's `outcome` (NOT verified), the meshes `tried` (`nx`
+/// along) and what would help.
+pub fn refinement_exhausted(outcome: &str, tried: &[String], nx: usize, found: f64) -> String {
+    format!(
+        "{outcome}; meshes tried (along x across): {}; no mesh up to {nx} x \
+         {MAX_REFINED_THICKNESS_ELEMENTS} within the strip's limits has an onset past \
+         {found:.4} (the Scott-Vogelius element has none; between platens its loads are upper \
+         bounds, e.g. +0.6% at L/H 2, mode 2, on 8 x 16)",
+        tried.join(", ")
+    )
 }
 
 /// The outcome of a critical point at mid-span stretch `a` of a discretisation whose own

@@ -11,7 +11,7 @@ use softbeam_bifurcation::continuation::{
 use softbeam_bifurcation::critical::{
     critical_points, CriticalError, CriticalKind, CriticalOptions,
 };
-use softbeam_incremental::{Discretisation, SceneError};
+use softbeam_incremental::{Discretisation, SceneError, StripResolution};
 use softbeam_model::analytic::closed_form;
 use softbeam_model::slab::slab_critical;
 use std::ops::ControlFlow;
@@ -100,6 +100,11 @@ pub struct CriticalResult {
     pub outcome: String,
     /// SI units, if given.
     pub units: Option<Units>,
+    /// The plane-strain strip's elements across the thickness (`None` for the beams): the
+    /// mesh of the result, after any refinement ([`Plan::refine_thickness`]).
+    pub thickness_elements: Option<usize>,
+    /// The plane-strain strip's element family (`None` for the beams).
+    pub strip_element: Option<&'static str>,
 }
 
 /// One point of a path (the `trace` record).
@@ -449,9 +454,17 @@ impl Plan {
             points,
             outcome,
             units: self.units,
+            thickness_elements: None,
+            strip_element: None,
         })
     }
 
+    /// The discrete critical loads on the scene's mesh; a plane-strain scene without
+    /// `resolution.thickness_elements` whose point lies past its mesh's spurious onset is
+    /// searched again on meshes refined across the thickness, as `softbeam critical` does
+    /// ([`crate::critical::evaluate_plane_strain_refining`]: the first doubling whose onset
+    /// exceeds the strain found, up to
+    /// [`crate::critical::MAX_REFINED_THICKNESS_ELEMENTS`]).
     fn critical_discrete(
         &self,
         mode: u32,
@@ -459,12 +472,66 @@ impl Plan {
         max_load: Option<f64>,
     ) -> Result<CriticalResult, RunError> {
         let d = self.discretisation()?;
+        let (mut r, mut past) = self.critical_search(&d, self.strip, mode, count, max_load)?;
+        let (Some(strip), Some(sc), true) =
+            (self.strip, self.scene.as_ref(), self.refine_thickness)
+        else {
+            return Ok(r);
+        };
+        let nx = sc.resolution.elements;
+        let mut ny = strip.thickness_elements;
+        let mut tried = vec![format!("{nx} x {ny}")];
+        while let Some(found) = past {
+            let mut next = 2 * ny;
+            let refined = loop {
+                if next > crate::critical::MAX_REFINED_THICKNESS_ELEMENTS {
+                    break None;
+                }
+                let res = StripResolution {
+                    thickness_elements: next,
+                    ..strip
+                };
+                match Discretisation::plane_strain(sc, res) {
+                    Ok(finer) => match finer.spurious_onset_strain() {
+                        Some(o) if o <= found => next *= 2,
+                        _ => break Some((finer, res)),
+                    },
+                    Err(_) => break None,
+                }
+            };
+            match refined {
+                Some((finer, res)) => {
+                    (r, past) = self.critical_search(&finer, Some(res), mode, count, max_load)?;
+                    ny = res.thickness_elements;
+                    tried.push(format!("{nx} x {ny}"));
+                }
+                None => {
+                    r.outcome =
+                        crate::critical::refinement_exhausted(&r.outcome, &tried, nx, found);
+                    break;
+                }
+            }
+        }
+        Ok(r)
+    }
+
+    /// The discrete critical loads of `d` (`strip`: its thickness mesh, for the record) and
+    /// the strain by which the first reported point lies past `d`'s spurious onset (`None`:
+    /// none does).
+    fn critical_search(
+        &self,
+        d: &Discretisation,
+        strip: Option<StripResolution>,
+        mode: u32,
+        count: u32,
+        max_load: Option<f64>,
+    ) -> Result<(CriticalResult, Option<f64>), RunError> {
         let opts = CriticalOptions {
             max_load,
             ..CriticalOptions::default()
         };
         let wanted = (mode + count - 1) as usize;
-        let (found, outcome) = match critical_points(&d, wanted, &opts) {
+        let (found, outcome) = match critical_points(d, wanted, &opts) {
             Ok(r) => (r.points, "ok".to_string()),
             Err(CriticalError::NotFound {
                 found, searched_to, ..
@@ -506,8 +573,9 @@ impl Plan {
             found.truncate(i);
         }
         // Past the discretisation's spurious onset (the strip's elements; none for beams).
+        let mut past = None;
         if outcome == "ok" {
-            if let Some(note) = found
+            if let Some((note, e)) = found
                 .iter()
                 .enumerate()
                 .filter(|(i, _)| *i + 1 >= mode as usize)
@@ -518,10 +586,10 @@ impl Plan {
                         d.max_compressive_strain(&c.state),
                         d.spurious_onset_strain(),
                     )
-                    .map(|(note, _)| note)
                 })
             {
                 outcome = note;
+                past = Some(e);
             }
         }
         let points = found
@@ -559,17 +627,22 @@ impl Plan {
             })
             .collect();
         let sc = d.scene();
-        Ok(CriticalResult {
-            load_ei_name: self.load_ei_name(),
-            method: "discrete",
-            elements: Some(sc.resolution.elements),
-            order: Some(sc.resolution.order),
-            law: self.model.name(),
-            slenderness: self.slenderness,
-            points,
-            outcome,
-            units: self.units,
-        })
+        Ok((
+            CriticalResult {
+                load_ei_name: self.load_ei_name(),
+                method: "discrete",
+                elements: Some(sc.resolution.elements),
+                order: Some(sc.resolution.order),
+                law: self.model.name(),
+                slenderness: self.slenderness,
+                points,
+                outcome,
+                units: self.units,
+                thickness_elements: strip.map(|r| r.thickness_elements),
+                strip_element: strip.map(|r| r.element.name()),
+            },
+            past,
+        ))
     }
 
     fn continuation_options(

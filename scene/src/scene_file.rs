@@ -704,6 +704,10 @@ pub struct Plan {
     pub units: Option<Units>,
     /// Largest continuation step of a path (`None`: the library default).
     pub max_step: Option<f64>,
+    /// A plane-strain scene of quadrilaterals without `resolution.thickness_elements`: its
+    /// critical analysis refines across the thickness past the spurious onset, as
+    /// `softbeam critical` does (an explicit count means exactly that mesh).
+    pub refine_thickness: bool,
 }
 
 /// SI units of a scene with `shear_modulus`, `width`, `thickness`.
@@ -1412,6 +1416,10 @@ impl SceneFile {
                 })?)
             }
         };
+        let refine_thickness = self.resolution.thickness_elements.is_none()
+            && strip.is_some_and(|r| {
+                r.element == softbeam_incremental::strip::StripElement::Quadrilateral
+            });
         Ok(Plan {
             model,
             strip,
@@ -1422,6 +1430,7 @@ impl SceneFile {
             distributed,
             units,
             max_step,
+            refine_thickness,
         })
     }
 }

@@ -117,3 +117,68 @@ grading = 8.0
     );
     assert!(p.note.is_some());
 }
+
+const PLATEN_CRITICAL: &str = r#"
+[beam]
+law = "plane-strain"
+slenderness = 5.0
+[supports]
+left = "platen"
+right = "platen"
+[[load]]
+kind = "end-force"
+at = "right"
+direction = [-1.0, 0.0]
+[analysis]
+kind = "critical"
+method = "discrete"
+mode = 3
+"#;
+
+fn critical(scene: &str) -> softbeam_scene::run::CriticalResult {
+    match SceneFile::from_toml(scene).unwrap().run().unwrap() {
+        RunResult::Critical(c) => c,
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_scene_critical_analysis_refines_across_the_thickness_like_the_cli() {
+    // Mode 3 of the platen column L/H = 5 on the default 20 x 4 square Q2 elements is the
+    // elements' own instability at strain 0.236 (past their onset 0.2275, -24.6%); without
+    // resolution.thickness_elements the scene is searched again on 20 x 8 (onset 0.3175),
+    // which finds the slab's mode (strain 0.280) to -1.8e-5, as `softbeam critical` does.
+    // Tolerance 1e-4: the strip's default accuracy; the spurious point is 25% off.
+    let c = critical(PLATEN_CRITICAL);
+    assert_eq!(c.outcome, "ok");
+    assert_eq!(c.thickness_elements, Some(8));
+    assert_eq!(c.strip_element, Some("quadrilateral"));
+    let slab =
+        softbeam_model::slab::slab_critical(softbeam_model::Support::Pinned, 5.0, 3).unwrap();
+    let p = c.points[0].load;
+    assert!((p / slab.load - 1.0).abs() < 1e-4, "{p} vs {}", slab.load);
+    // An explicit mesh is exactly that mesh: NOT verified on 20 x 4.
+    let c = critical(&format!(
+        "{PLATEN_CRITICAL}[resolution]\nthickness_elements = 4\n"
+    ));
+    assert!(
+        c.outcome.starts_with("NOT verified: mode 3 at strain 0.23"),
+        "{}",
+        c.outcome
+    );
+    assert_eq!(c.thickness_elements, Some(4));
+    // When no mesh up to 16 across is enough, the meshes tried are named (L/H = 2, mode 2:
+    // strain 0.409 past every Q2 onset).
+    let c = critical(
+        &PLATEN_CRITICAL
+            .replace("slenderness = 5.0", "slenderness = 2.0")
+            .replace("mode = 3", "mode = 2"),
+    );
+    assert!(
+        c.outcome
+            .contains("meshes tried (along x across): 8 x 4, 8 x 8, 8 x 16;"),
+        "{}",
+        c.outcome
+    );
+    assert_eq!(c.thickness_elements, Some(16));
+}
