@@ -52,6 +52,15 @@ pub enum LawLimit {
         /// The offending stretch.
         a: f64,
     },
+    /// The plane-strain strip: `det F` is not positive at a quadrature point (an inverted
+    /// element; near a bonded face's compressed corner, the onset of a crease).
+    #[error(
+        "det F = {det} is not positive at a quadrature point: an element of the strip inverts"
+    )]
+    InvertedElement {
+        /// `det F` there.
+        det: f64,
+    },
     /// The exact-thickness law needs `|kappa H| < a^2` (the inner face would reach zero stretch).
     #[error("curvature |kappa H| = {kappa_h} reached a^2 = {a2} (inner face collapses)")]
     CurvatureLimit {

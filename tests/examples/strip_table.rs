@@ -496,7 +496,7 @@ fn short_stop(stop: &str) -> String {
 /// note.
 fn short_reason(e: &str) -> String {
     let e = e.split(" (last converged").next().unwrap_or(e);
-    if e.contains("stretch") && e.contains("not positive") {
+    if e.contains("an element of the strip inverts") {
         if let Some(p) = e
             .split("at p = ")
             .nth(1)

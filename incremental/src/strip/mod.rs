@@ -952,7 +952,7 @@ impl StripDiscretisation {
             None => el.x0 + (self.reference.xi[point] + 1.0) * el.geo.hx / 2.0,
         };
         let limit = if det.is_finite() {
-            LawLimit::NonPositiveStretch { a: det }
+            LawLimit::InvertedElement { det }
         } else {
             LawLimit::NonFinite {
                 name: "det F",
@@ -968,7 +968,7 @@ impl StripDiscretisation {
 
     /// Lagrangian `Pi`, residual `R = dPi/d(u, pi)` and saddle-point tangent (see the module
     /// documentation). Fails with the first Gauss point where `det F <= 0` (an inverted
-    /// element), reported as [`LawLimit::NonPositiveStretch`] with `a = det F`.
+    /// element), reported as [`LawLimit::InvertedElement`].
     pub fn evaluate(&self, u: &[f64], p: f64, need: Need) -> Result<Evaluation, EvalError> {
         let mut k = need.tangent.then(|| BandMatrix::zeros(self.ndof, self.kd));
         let mut r = if need.residual {

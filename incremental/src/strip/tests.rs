@@ -688,7 +688,7 @@ fn an_inverted_element_is_a_law_limit_not_a_nan() {
     // x = (-X, Y): det F = -1 everywhere.
     let u = d.interpolate(|x, _| [-2.0 * x, 0.0], |_, _| 1.0);
     let e = d.evaluate(&u, 0.0, ALL).unwrap_err();
-    assert!(matches!(e.limit, LawLimit::NonPositiveStretch { a } if (a + 1.0).abs() < 1e-12));
+    assert!(matches!(e.limit, LawLimit::InvertedElement { det } if (det + 1.0).abs() < 1e-12));
     let ok = homogeneous(&d, 0.9);
     assert!(d.evaluate(&ok, 0.9f64.powi(-3) - 0.9, ALL).is_ok());
 }
