@@ -538,6 +538,19 @@ fn thickness_elements_flag_is_checked_and_named() {
         &with(&["--model", "plane-strain", "--order", "1"]),
         "resolution.order",
     );
+    // Within every count's limit but too large for the banded solver (it used to abort
+    // allocating 67 GB): exit 2, saying so, at once.
+    fails(
+        &with(&[
+            "--model",
+            "plane-strain",
+            "--elements",
+            "20000",
+            "--thickness-elements",
+            "50",
+        ]),
+        "too large for the strip's banded solver",
+    );
 }
 
 #[test]

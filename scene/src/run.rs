@@ -288,6 +288,9 @@ fn scene_error(e: SceneError) -> RunError {
                 StripError::UnsupportedLoad { .. } => {
                     ("load".to_string(), String::new(), e.to_string())
                 }
+                StripError::TooLarge { .. } => {
+                    ("resolution".to_string(), String::new(), e.to_string())
+                }
             }
         }
     };

@@ -145,6 +145,14 @@ pub fn newton_cotes(k: usize) -> Vec<f64> {
     }
 }
 
+/// Largest `ndof kd^2` of a strip mesh (the banded `LDL^T` takes `ndof kd^2 / 2`
+/// multiply-adds; its storage `ndof (kd + 1)` numbers is then at most `2e10 / kd` numbers):
+/// 2.9 s per factorisation on this project's 2-core machine (3.3 G multiply-adds/s,
+/// `band_profile 14000 1 480`: `n = 84000`, `kd = 480`, 323 MB), so that the largest accepted
+/// mesh's critical search (tens of factorisations) finishes in minutes. Before this limit a
+/// 20000 x 50 Q2 mesh was accepted and aborted allocating 67 GB.
+pub const MAX_FACTOR_WORK: f64 = 2e10;
+
 /// Largest grading ratio.
 pub const MAX_GRADING: f64 = 1e4;
 
@@ -330,6 +338,28 @@ pub enum StripError {
         support: FaceSupport,
         /// Why.
         reason: &'static str,
+    },
+    /// The mesh's banded tangent would take more work per factorisation than
+    /// [`MAX_FACTOR_WORK`] (and its memory with it).
+    #[error(
+        "the mesh ({nx} x {ny} elements) is too large for the strip's banded solver: {ndof} \
+         unknowns x half-bandwidth {kd} take n kd^2 = {work:.2e} per factorisation (at most \
+         {MAX_FACTOR_WORK:.0e}, about 3 s on 2 cores; a search takes tens) and {gb:.1} GB: use \
+         fewer elements along or across"
+    )]
+    TooLarge {
+        /// Elements along.
+        nx: usize,
+        /// Elements across.
+        ny: usize,
+        /// Unknowns.
+        ndof: usize,
+        /// Half-bandwidth.
+        kd: usize,
+        /// `ndof kd^2`.
+        work: f64,
+        /// The band's storage, GB.
+        gb: f64,
     },
     /// The supports leave a rigid-body motion free.
     #[error(
@@ -702,6 +732,18 @@ impl StripDiscretisation {
                     flipped: (2 * r >= ny) != (2 * e >= nx),
                 });
             }
+        }
+        // Too large for the banded solver: before its tangent or load vectors are allocated.
+        let work = ndof as f64 * (kd as f64).powi(2);
+        if work > MAX_FACTOR_WORK {
+            return Err(StripError::TooLarge {
+                nx,
+                ny,
+                ndof,
+                kd,
+                work,
+                gb: ndof as f64 * (kd + 1) as f64 * 8e-9,
+            });
         }
         let mut d = Self {
             config: c.clone(),

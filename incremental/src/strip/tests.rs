@@ -1151,3 +1151,29 @@ fn explore_sv_cantilever() {
         );
     }
 }
+
+#[test]
+fn a_mesh_too_large_for_the_banded_solver_is_a_typed_error_before_any_allocation() {
+    // 20000 x 50 Q2 elements: 11.08 M unknowns, half-bandwidth 733, n kd^2 = 6e12 (the limit
+    // 2e10 is 2.9 s of factorisation here); it used to abort allocating a 67 GB band. A mesh
+    // under the limit (200 x 16: n kd^2 = 1.1e9) is accepted.
+    let big = StripConfig::platen_column(100.0, 20_000, 50);
+    match StripDiscretisation::new(&big) {
+        Err(StripError::TooLarge { ndof, kd, work, .. }) => {
+            assert!(
+                ndof > 10_000_000 && kd > 700 && work > 1e12,
+                "{ndof} {kd} {work:e}"
+            );
+        }
+        other => panic!("{:?}", other.map(|d| d.ndof())),
+    }
+    let ok = StripDiscretisation::new(&StripConfig::platen_column(10.0, 200, 16)).unwrap();
+    let work = ok.ndof() as f64 * (ok.bandwidth() as f64).powi(2);
+    assert!(work < MAX_FACTOR_WORK, "{work:e}");
+    // The half-bandwidth depends on the elements across only: the rejected 20000 x 16 mesh's
+    // is the accepted 200 x 16 mesh's.
+    match StripDiscretisation::new(&StripConfig::platen_column(100.0, 20_000, 16)) {
+        Err(StripError::TooLarge { kd, .. }) => assert_eq!(kd, ok.bandwidth()),
+        other => panic!("{:?}", other.map(|d| d.ndof())),
+    }
+}
