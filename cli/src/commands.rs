@@ -198,12 +198,19 @@ fn critical_table(c: &CriticalResult) -> String {
 
 fn path_table(p: &PathResult) -> String {
     let mut s = format!(
-        "{} of {} at L/H = {} ({} elements of order {}){}\n{:>5} {:>14} {:>13} {:>13} {:>13} {:>13} {:>13} {:>6} special\n",
+        "{} of {} at L/H = {} ({}){}\n{:>5} {:>14} {:>13} {:>13} {:>13} {:>13} {:>13} {:>6} special\n",
         p.kind,
         p.law,
         p.slenderness,
-        p.elements,
-        p.order,
+        match p.thickness_elements {
+            Some(ny) => format!(
+                "{} x {ny} {}elements of order {}, along x across",
+                p.elements,
+                output::family_words(p.strip_element),
+                p.order
+            ),
+            None => format!("{} elements of order {}", p.elements, p.order),
+        },
         p.critical_load
             .map_or_else(String::new, |c| format!(", from the critical load p = {c:.10e}")),
         "step", "load_ei", "tip_x", "tip_y", "tip_rot", "mid_defl", "shortening", "stable"

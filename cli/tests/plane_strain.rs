@@ -229,6 +229,10 @@ fn a_scott_vogelius_post_buckling_scene_labels_every_point() {
     assert_eq!(labels.len(), 31);
     assert!(labels.iter().all(|s| s == true), "{v}");
     assert!(v["note"].is_null(), "{v}");
+    // The result names its mesh and element family.
+    assert_eq!(v["thickness_elements"], 2, "{v}");
+    assert_eq!(v["strip_element"], "scott-vogelius", "{v}");
+    assert_eq!(q["strip_element"], "quadrilateral", "{q}");
 }
 
 #[test]

@@ -178,6 +178,10 @@ pub struct PathResult {
     pub note: Option<String>,
     /// Deformed shapes at up to 7 points along the path.
     pub shapes: Vec<Shape>,
+    /// The plane-strain strip's elements across the thickness (`None` for the beams).
+    pub thickness_elements: Option<usize>,
+    /// The plane-strain strip's element family (`None` for the beams).
+    pub strip_element: Option<&'static str>,
 }
 
 /// The result of running a scene.
@@ -825,6 +829,8 @@ impl Plan {
             stop: branch.stop.to_string(),
             note,
             shapes,
+            thickness_elements: self.strip.map(|r| r.thickness_elements),
+            strip_element: self.strip.map(|r| r.element.name()),
         })
     }
 
