@@ -395,8 +395,9 @@ fn the_scott_vogelius_strip_is_spurious_free_and_above_the_slab() {
     // L/H = 2, mode 1 on 4 x 2 elements: the strain of the slab's mode (about 0.2) is near the
     // square Q2 elements' onset; the Scott-Vogelius column's load is an upper bound (its
     // admissible increments are exact ones, theory Sec. 14.1), measured +8.7% here and the same
-    // to 1e-9 by the library's independent index bisection (strip::tests). Bounds: above the
-    // slab, and below +12% (the error at H/2 of the convergence test, observed order 3.2).
+    // to 1e-9 by the library's independent index bisection (strip::tests, which holds the
+    // tight comparison and the convergence order). Here: above the slab (the bound, which a
+    // Q2-like spurious point would break), and below +12% only to catch a gross error.
     const SV_4X2: [&str; 8] = [
         "--slenderness",
         "2",

@@ -303,14 +303,6 @@ pub fn evaluate_plane_strain_refining(
     resolution: Resolution,
 ) -> Result<Record, DiscreteError> {
     let nx = resolution.elements;
-    // The mesh with `ny` across and its onset, from the discretisation itself; `None` past
-    // the cap or the strip's own limits.
-    let mesh = |ny: usize| {
-        (ny <= MAX_REFINED_THICKNESS_ELEMENTS)
-            .then(|| plane_strain_column(bc, slenderness, resolution, ny, QUAD).ok())
-            .flatten()
-            .and_then(|d| d.spurious_onset_strain().map(|o| (d, o)))
-    };
     let mut ny = softbeam_incremental::StripResolution::default().thickness_elements;
     let mut d = plane_strain_column(bc, slenderness, resolution, ny, QUAD)?;
     let mut tried = Vec::new();
@@ -322,23 +314,37 @@ pub fn evaluate_plane_strain_refining(
         let Some(found) = past_onset else {
             return Ok(record);
         };
-        // The first doubling whose onset lies past the point found.
-        let mut next = 2 * ny;
-        let refined = loop {
-            match mesh(next) {
-                None => break None,
-                Some((finer, o)) if o > found => break Some(finer),
-                Some(_) => next *= 2,
-            }
-        };
+        let refined = refined_mesh(ny, found, |next| {
+            plane_strain_column(bc, slenderness, resolution, next, QUAD).ok()
+        });
         match refined {
-            Some(finer) => (d, ny) = (finer, next),
+            Some((finer, next)) => (d, ny) = (finer, next),
             None => {
                 record.outcome = refinement_exhausted(&record.outcome, &tried, nx, found);
                 return Ok(record);
             }
         }
     }
+}
+
+/// The refinement step of [`evaluate_plane_strain_refining`] and of a scene's critical
+/// analysis: the first doubling of `ny` across whose mesh (`build(ny)`; `None`: outside the
+/// strip's limits) has its spurious onset past the strain `found` (or none), within
+/// [`MAX_REFINED_THICKNESS_ELEMENTS`]; `None` when there is no such mesh.
+pub fn refined_mesh(
+    ny: usize,
+    found: f64,
+    build: impl Fn(usize) -> Option<Discretisation>,
+) -> Option<(Discretisation, usize)> {
+    let mut next = 2 * ny;
+    while next <= MAX_REFINED_THICKNESS_ELEMENTS {
+        let finer = build(next)?;
+        match finer.spurious_onset_strain() {
+            Some(onset) if onset <= found => next *= 2,
+            _ => return Some((finer, next)),
+        }
+    }
+    None
 }
 
 /// The outcome of a refinement across the thickness that found no mesh with an onset past

@@ -489,27 +489,18 @@ impl Plan {
         let mut ny = strip.thickness_elements;
         let mut tried = vec![format!("{nx} x {ny}")];
         while let Some(found) = past {
-            let mut next = 2 * ny;
-            let refined = loop {
-                if next > crate::critical::MAX_REFINED_THICKNESS_ELEMENTS {
-                    break None;
-                }
-                let res = StripResolution {
-                    thickness_elements: next,
-                    ..strip
-                };
-                match Discretisation::plane_strain(sc, res) {
-                    Ok(finer) => match finer.spurious_onset_strain() {
-                        Some(o) if o <= found => next *= 2,
-                        _ => break Some((finer, res)),
-                    },
-                    Err(_) => break None,
-                }
+            let res = |ny| StripResolution {
+                thickness_elements: ny,
+                ..strip
             };
+            let refined = crate::critical::refined_mesh(ny, found, |next| {
+                Discretisation::plane_strain(sc, res(next)).ok()
+            });
             match refined {
-                Some((finer, res)) => {
-                    (r, past) = self.critical_search(&finer, Some(res), mode, count, max_load)?;
-                    ny = res.thickness_elements;
+                Some((finer, next)) => {
+                    (r, past) =
+                        self.critical_search(&finer, Some(res(next)), mode, count, max_load)?;
+                    ny = next;
                     tried.push(format!("{nx} x {ny}"));
                 }
                 None => {

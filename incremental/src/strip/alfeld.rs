@@ -251,20 +251,13 @@ pub fn evaluate(
             gy[i] = r.deta[g][i] * cy;
         }
         let f = deformation(r, g, geo, ue, pe);
-        let det = f[0] * f[3] - f[1] * f[2];
-        if !(det > 0.0 && det.is_finite()) {
-            return Err(Inverted { point: g, det });
-        }
         let psi = &r.psi[g];
         let pc = &pe[FIRST_PRESSURE + 3 * t..FIRST_PRESSURE + 3 * t + 3];
         let pi = pc[0] * psi[0] + pc[1] * psi[1] + pc[2] * psi[2];
         let w = r.w[g] * jac;
-        let ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] + f[3] * f[3];
-        energy += w * (0.5 * (ff - 2.0) - pi * (det - 1.0));
-        super::element::add_point(
+        energy += super::element::add_point(
             &f,
             pi,
-            det,
             w,
             &gx,
             &gy,
@@ -274,7 +267,8 @@ pub fn evaluate(
             NL,
             ge.as_deref_mut(),
             ke.as_deref_mut(),
-        );
+        )
+        .map_err(|det| Inverted { point: g, det })?;
     }
     Ok(energy)
 }

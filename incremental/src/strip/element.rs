@@ -257,19 +257,12 @@ fn evaluate_k<const K: usize>(
             gy[a] = r.deta[g][a] * cy;
         }
         let f = deformation(r, g, geo, ue);
-        let det = f[0] * f[3] - f[1] * f[2];
-        if !(det > 0.0 && det.is_finite()) {
-            return Err(Inverted { point: g, det });
-        }
         let psi = &r.psi[g];
         let pi: f64 = (0..npr).map(|k| pe[k] * psi[k]).sum();
         let w = r.w[g] * jac;
-        let ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] + f[3] * f[3];
-        energy += w * (0.5 * (ff - 2.0) - pi * (det - 1.0));
-        add_point(
+        energy += add_point(
             &f,
             pi,
-            det,
             w,
             &gx[..nn],
             &gy[..nn],
@@ -279,13 +272,15 @@ fn evaluate_k<const K: usize>(
             nl,
             ge.as_deref_mut(),
             ke.as_deref_mut(),
-        );
+        )
+        .map_err(|det| Inverted { point: g, det })?;
     }
     Ok(energy)
 }
 
-/// One quadrature point's share of the gradient and Hessian of the density
-/// `(1/2)(F:F - 2) - pi (det F - 1)` (weight `w` included), shared by the Qk and the
+/// One quadrature point's share of the density `(1/2)(F:F - 2) - pi (det F - 1)` (returned,
+/// weight `w` included; `Err(det F)` where `det F` is not positive or not finite, before
+/// anything is added) and of its gradient and Hessian, shared by the Qk and the
 /// Scott-Vogelius ([`super::alfeld`]) elements: node `i` has the physical gradients
 /// `(gx[i], gy[i])` and the local dofs `2 a`, `2 a + 1`, `a = local(i)`; the pressure basis
 /// `psi` has its coefficients at `p0..`; `nl` is the row length of `ke`. Nominal stress
@@ -296,7 +291,6 @@ fn evaluate_k<const K: usize>(
 pub(super) fn add_point(
     f: &[f64; 4],
     pi: f64,
-    det: f64,
     w: f64,
     gx: &[f64],
     gy: &[f64],
@@ -306,7 +300,13 @@ pub(super) fn add_point(
     nl: usize,
     ge: Option<&mut [f64]>,
     ke: Option<&mut [f64]>,
-) {
+) -> Result<f64, f64> {
+    let det = f[0] * f[3] - f[1] * f[2];
+    if !(det > 0.0 && det.is_finite()) {
+        return Err(det);
+    }
+    let ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] + f[3] * f[3];
+    let energy = w * (0.5 * (ff - 2.0) - pi * (det - 1.0));
     // cof F = [[F22, -F21], [-F12, F11]] (row-major 11, 12, 21, 22).
     let cof = [f[3], -f[2], -f[1], f[0]];
     let nn = gx.len();
@@ -353,6 +353,7 @@ pub(super) fn add_point(
             }
         }
     }
+    Ok(energy)
 }
 
 #[cfg(test)]

@@ -228,14 +228,16 @@ fn homogeneous_compression_and_tension_are_exact() {
                 let un = newton(&d, vec![0.0; d.ndof()], p, 1e-13).unwrap();
                 // Newton stops at |R| <= 1e-13; the state error is that times |K^-1|, which
                 // the Scott-Vogelius element's small triangles make about 20 times larger
-                // (measured 1.7e-12 in tip_x at s 0.5; Q2: < 1e-12): 1e-11, as the state.
+                // (measured 1.7e-12 in tip_x at s 0.5): 1e-11 there, as the state; the
+                // quadrilaterals keep 1e-12.
+                let tol = if element == sv { 1e-11 } else { 1e-12 };
                 let m = d.measures(&un);
                 assert!(
-                    (1.0 + m.tip_x - a).abs() < 1e-11,
+                    (1.0 + m.tip_x - a).abs() < tol,
                     "s {s} a {a}: tip_x {}",
                     m.tip_x
                 );
-                assert!(m.end_shortening - (1.0 - a) < 1e-11 && m.tip_y.abs() < 1e-11);
+                assert!(m.end_shortening - (1.0 - a) < tol && m.tip_y.abs() < tol);
                 let err = un
                     .iter()
                     .zip(&u)
