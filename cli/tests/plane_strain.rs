@@ -139,6 +139,11 @@ fn bad_plane_strain_input_exits_2_naming_the_key() {
         &with("elements = 10 ", "elements = 100000 "),
         "resolution.elements",
     );
+    // Beyond the strip's slenderness range (500: incremental::strip::SLENDERNESS_RANGE).
+    assert_key_error(
+        &with("slenderness = 5.0", "slenderness = 1000.0"),
+        "beam.slenderness",
+    );
     assert_key_error(&with("order = 2 ", "order = 5 "), "resolution.order");
     assert_key_error(&with("order = 2 ", "order = 1 "), "resolution.order");
     assert_key_error(
@@ -588,5 +593,28 @@ fn a_q4_spurious_mode_is_not_verified_although_its_stretch_is_mild() {
     assert!(
         outcome.starts_with("NOT verified: mode 1 at strain 0.15"),
         "{outcome}"
+    );
+}
+
+/// A tolerance run on a scene beyond the strip's slenderness range (the shipped self-weight
+/// column, L/H = 1000) takes the labelled placeholder reference with the strip's reason, as
+/// for a scene the strip cannot take. Before the range ended at 500 the strip's reference
+/// levels were attempted there and the run had not ended after 2 minutes.
+#[test]
+fn a_tolerance_run_beyond_the_strips_range_names_the_range() {
+    let o = bin(&[
+        "run",
+        &example("self-weight-critical.toml"),
+        "--tolerance",
+        "1e-3",
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(out.contains("PLACEHOLDER"), "{out}");
+    assert!(
+        out.contains(
+            "the plane-strain strip is not available at L/H = 1000 (its range is [1e-2, 500]"
+        ),
+        "{out}"
     );
 }

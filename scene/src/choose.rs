@@ -66,7 +66,8 @@
 //! are singular); a strip whose observed order is below 1 is mesh-dependent: the choice is
 //! then made against the placeholder and reported as NOT verified (never as met), and so is
 //! a choice where the strip takes the scene but its solver fails;
-//! (3) only where the strip cannot take the scene (e.g. a `sliding` support) or fails,
+//! (3) only where the strip cannot take the scene (e.g. a `sliding` support, or `L/H` beyond
+//! its range [`softbeam_incremental::strip::SLENDERNESS_RANGE`]) or fails,
 //! [`PLACEHOLDER_REFERENCE`], the richest beam law converged on its ladder, labelled
 //! `PLACEHOLDER` in the answer with the strip's reason. A law's model error is the upper
 //! estimate `|Q_h - Q_ref| + e_h + e_ref` at the cheapest level that decides it (`<= T/2`: the
@@ -750,7 +751,16 @@ pub fn choose(
     let mut mesh_dependent = false;
     let mut strip_samples: Vec<Sample> = Vec::new();
     let mut strip_ref: Option<(Quantities, f64, [f64; 3])> = None;
-    if opts.strip && exact_ref.is_none() {
+    let (strip_lo, strip_hi) = softbeam_incremental::strip::SLENDERNESS_RANGE;
+    let strip_in_range = (strip_lo..=strip_hi).contains(&plan.slenderness);
+    if opts.strip && exact_ref.is_none() && !strip_in_range {
+        // Outside the strip's range: no reference from it (not a solver failure, and not a
+        // mesh dependence of the scene).
+        strip_note = format!(
+            "is not available at L/H = {} (its range is [{strip_lo:e}, {strip_hi}]: beyond it the beam laws' error against it is of order (H/L)^2 and its tangent loses the bending stiffness to round-off)",
+            plan.slenderness
+        );
+    } else if opts.strip && exact_ref.is_none() {
         let mut failed = None;
         for (nx, ny) in strip_levels {
             match runner.strip(nx, ny, 2) {

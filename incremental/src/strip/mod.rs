@@ -81,8 +81,14 @@ const MAX_PRIVATE: usize = if alfeld::PRIVATE > element::MAX_NP {
 } else {
     element::MAX_NP
 };
-/// Admissible slenderness `L / H`.
-pub const SLENDERNESS_RANGE: (f64, f64) = (1e-2, 1e4);
+/// Admissible slenderness `L / H` of the strip. Above 500 the strip is not needed (the beam
+/// laws' own error against it is of order `(H/L)^2`, 4e-6 there) and not usable: its bending
+/// stiffness is `(H/L)^2` of the axial one, so the tangent loses it to round-off. Measured on
+/// the platen column's default mesh (`4 L/H x 4` Q2, release, this project's 2-core machine,
+/// 2026-12-22): the slab's load to 8.8e-6 at `L/H = 300` (16 s) and 1.6e-5 at 500 (27 s), the
+/// fast path failing from 300 on (its slope differences are round-off, the scan runs); at 700
+/// the search had not ended after 9 minutes, at 1e4 the unloaded tangent was indefinite.
+pub const SLENDERNESS_RANGE: (f64, f64) = (1e-2, 500.0);
 /// Measured onsets of the Qk / P(k-1)-disc elements' spurious compressed-element
 /// instabilities (element-scale modes that do not converge with refinement, a known weakness
 /// of mixed elements that satisfy `det F = 1` only weakly): `(aspect hx / hy, [onset strain

@@ -606,6 +606,11 @@ fn bad_descriptions_are_typed_errors_naming_the_field() {
     assert_eq!(field(&c), "slenderness");
     c.slenderness = 1e5;
     assert_eq!(field(&c), "slenderness");
+    // The strip's range ends at L/H = 500 (SLENDERNESS_RANGE: beyond it the tangent loses the
+    // bending stiffness to round-off); 500 itself is a strip.
+    c.slenderness = 501.0;
+    assert_eq!(field(&c), "slenderness");
+    assert!(StripDiscretisation::new(&StripConfig::platen_column(500.0, 4, 2)).is_ok());
     let mut c = ok.clone();
     c.nx = 0;
     assert_eq!(field(&c), "nx (elements along)");
