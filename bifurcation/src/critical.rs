@@ -199,8 +199,11 @@ pub enum CriticalError {
         /// Cause.
         source: LinearisationError,
     },
-    /// No scale for the load steps could be found.
-    #[error("no load scale: {0}; give CriticalOptions::initial_step")]
+    /// No scale for the load steps could be found (the scan's first load step comes from the
+    /// linearised estimate unless [`CriticalOptions::initial_step`] gives it).
+    #[error(
+        "no load scale: {0}, so the scan has no first load step (a library caller can give CriticalOptions::initial_step)"
+    )]
     NoScale(LinearBucklingError),
 }
 
