@@ -66,8 +66,9 @@
 //! are singular); a strip whose observed order is below 1 is mesh-dependent: the choice is
 //! then made against the placeholder and reported as NOT verified (never as met), and so is
 //! a choice where the strip takes the scene but its solver fails;
-//! (3) only where the strip cannot take the scene (e.g. a `sliding` support, or `L/H` beyond
-//! its range [`softbeam_incremental::strip::SLENDERNESS_RANGE`]) or fails,
+//! (3) only where the strip cannot take the scene (e.g. a `sliding` support, `L/H` beyond
+//! its range [`softbeam_incremental::strip::SLENDERNESS_RANGE`], or a reference level too
+//! large for its banded solver: bad input at that level, not a solver failure),
 //! [`PLACEHOLDER_REFERENCE`], the richest beam law converged on its ladder, labelled
 //! `PLACEHOLDER` in the answer with the strip's reason. A law's model error is the upper
 //! estimate `|Q_h - Q_ref| + e_h + e_ref` at the cheapest level that decides it (`<= T/2`: the
@@ -528,7 +529,12 @@ impl Runner<'_> {
             _ => 0,
         };
         // A failure past validation is marked: the strip takes the scene but did not solve it.
-        let result = plan.run().map_err(|e| format!("SOLVER: {e}"))?;
+        // A refusal at run time (bad input, e.g. a level too large for the banded solver) is
+        // not: the strip cannot take the scene at that level, so the placeholder applies.
+        let result = plan.run().map_err(|e| match e {
+            RunError::Input(_) => format!("cannot take this level: {e}"),
+            _ => format!("SOLVER: {e}"),
+        })?;
         let q = quantities(&result, self.kind).ok_or("SOLVER: nothing comparable reported")?;
         Ok(Sample {
             result,
@@ -1227,6 +1233,29 @@ mod tests {
         // A non-asymptotic sequence (order < 1) is refused.
         let bad = |v: f64| Quantities::Critical(vec![v]);
         assert!(richardson(&bad(1.0), &bad(1.01), &bad(1.019), 4.0).is_infinite());
+    }
+
+    /// A level the strip refuses at run time (too large for its banded solver) is bad input,
+    /// not a solver failure: it must not mark the scene as mesh-dependent (NOT verified), the
+    /// placeholder applies (module docs, rule 3). The solver failure stays marked.
+    #[test]
+    fn a_refused_strip_level_is_not_a_solver_failure() {
+        let t: toml::Table = toml::from_str(
+            "[beam]\nlaw='timoshenko'\nslenderness=10.0\n[supports]\nleft='clamped'\nright='free'\n[[load]]\nkind='end-force'\nat='right'\ndirection=[0.0,-1.0]\n[analysis]\nkind='path'\nmax_load_ei=2.0\n",
+        )
+        .unwrap();
+        let mut runner = Runner {
+            base: &t,
+            kind: Kind::Path,
+            cache: HashMap::new(),
+            runs: 0,
+        };
+        // 10 x 512 Q2: n kd^2 of about 1e12, beyond MAX_FACTOR_WORK (refused before allocation).
+        let Err(e) = runner.strip(10, 512, 2) else {
+            panic!("a 10 x 512 strip level was accepted");
+        };
+        assert!(!e.starts_with("SOLVER"), "{e}");
+        assert!(e.contains("too large for the strip's banded solver"), "{e}");
     }
 
     #[test]

@@ -303,28 +303,54 @@ pub fn evaluate_plane_strain_refining(
     resolution: Resolution,
 ) -> Result<Record, DiscreteError> {
     let nx = resolution.elements;
-    let mut ny = softbeam_incremental::StripResolution::default().thickness_elements;
-    let mut d = plane_strain_column(bc, slenderness, resolution, ny, QUAD)?;
-    let mut tried = Vec::new();
-    loop {
-        let (mut record, past_onset) =
-            strip_record(&d, bc, slenderness, mode, resolution, ny, QUAD)?;
-        tried.push(format!("{nx} x {ny}"));
-        // The strain that passed the onset (the largest compressive one of the state).
-        let Some(found) = past_onset else {
-            return Ok(record);
-        };
-        let refined = refined_mesh(ny, found, |next| {
-            plane_strain_column(bc, slenderness, resolution, next, QUAD).ok()
-        });
-        match refined {
-            Some((finer, next)) => (d, ny) = (finer, next),
+    let ny = softbeam_incremental::StripResolution::default().thickness_elements;
+    let build = |ny| plane_strain_column(bc, slenderness, resolution, ny, QUAD);
+    let first = strip_record(&build(ny)?, bc, slenderness, mode, resolution, ny, QUAD)?;
+    refine_across(
+        nx,
+        ny,
+        first,
+        |next| build(next).ok(),
+        |d, next| strip_record(d, bc, slenderness, mode, resolution, next, QUAD),
+        |r| &mut r.outcome,
+    )
+}
+
+/// Refinement across the thickness of a strip's critical search (shared by
+/// [`evaluate_plane_strain_refining`] and a scene's critical analysis): from the search
+/// `first` on `nx x ny` elements, which returns its result and the strain by which the result
+/// lies past the mesh's spurious onset (`None`: it does not), the thickness elements double
+/// ([`refined_mesh`], meshes from `build`) and `search(mesh, ny)` runs again until a result is
+/// not past its mesh's onset. If no mesh within the strip's limits has an onset past the
+/// strain found, the last result's outcome (`outcome_of`) says so
+/// ([`refinement_exhausted`]). Cost: one search per mesh tried, at most
+/// `log2(MAX_REFINED_THICKNESS_ELEMENTS / ny)` of them.
+pub fn refine_across<R, E>(
+    nx: usize,
+    ny: usize,
+    first: (R, Option<f64>),
+    build: impl Fn(usize) -> Option<Discretisation>,
+    mut search: impl FnMut(&Discretisation, usize) -> Result<(R, Option<f64>), E>,
+    outcome_of: impl Fn(&mut R) -> &mut String,
+) -> Result<R, E> {
+    let (mut r, mut past) = first;
+    let mut ny = ny;
+    let mut tried = vec![format!("{nx} x {ny}")];
+    while let Some(found) = past {
+        match refined_mesh(ny, found, &build) {
+            Some((finer, next)) => {
+                (r, past) = search(&finer, next)?;
+                ny = next;
+                tried.push(format!("{nx} x {ny}"));
+            }
             None => {
-                record.outcome = refinement_exhausted(&record.outcome, &tried, nx, found);
-                return Ok(record);
+                let outcome = outcome_of(&mut r);
+                *outcome = refinement_exhausted(outcome, &tried, nx, found);
+                break;
             }
         }
     }
+    Ok(r)
 }
 
 /// The refinement step of [`evaluate_plane_strain_refining`] and of a scene's critical

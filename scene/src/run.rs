@@ -479,38 +479,24 @@ impl Plan {
         max_load: Option<f64>,
     ) -> Result<CriticalResult, RunError> {
         let d = self.discretisation()?;
-        let (mut r, mut past) = self.critical_search(&d, self.strip, mode, count, max_load)?;
+        let (r, past) = self.critical_search(&d, self.strip, mode, count, max_load)?;
         let (Some(strip), Some(sc), true) =
             (self.strip, self.scene.as_ref(), self.refine_thickness)
         else {
             return Ok(r);
         };
-        let nx = sc.resolution.elements;
-        let mut ny = strip.thickness_elements;
-        let mut tried = vec![format!("{nx} x {ny}")];
-        while let Some(found) = past {
-            let res = |ny| StripResolution {
-                thickness_elements: ny,
-                ..strip
-            };
-            let refined = crate::critical::refined_mesh(ny, found, |next| {
-                Discretisation::plane_strain(sc, res(next)).ok()
-            });
-            match refined {
-                Some((finer, next)) => {
-                    (r, past) =
-                        self.critical_search(&finer, Some(res(next)), mode, count, max_load)?;
-                    ny = next;
-                    tried.push(format!("{nx} x {ny}"));
-                }
-                None => {
-                    r.outcome =
-                        crate::critical::refinement_exhausted(&r.outcome, &tried, nx, found);
-                    break;
-                }
-            }
-        }
-        Ok(r)
+        let res = |ny| StripResolution {
+            thickness_elements: ny,
+            ..strip
+        };
+        crate::critical::refine_across(
+            sc.resolution.elements,
+            strip.thickness_elements,
+            (r, past),
+            |next| Discretisation::plane_strain(sc, res(next)).ok(),
+            |finer, next| self.critical_search(finer, Some(res(next)), mode, count, max_load),
+            |r| &mut r.outcome,
+        )
     }
 
     /// The discrete critical loads of `d` (`strip`: its thickness mesh, for the record) and
