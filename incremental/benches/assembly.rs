@@ -7,12 +7,16 @@
 //! - `eb-hermite`: the unshearable predecessor on cubic Hermite elements (3 Gauss points each).
 //!
 //! Reported as time per element (`Throughput::Elements`). Target: <= 100 ns per quadratic
-//! element for residual and tangent together.
+//! element for residual and tangent together. `evaluate` allocates and zeroes a new band each
+//! time (an upper bound on the kernels' cost); `residual+tangent-reusing` assembles into the
+//! previous tangent's storage (zeroed, not allocated), as the continuation's corrector does.
 //!
 //! `cargo bench -p softbeam-incremental --bench assembly -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use softbeam_incremental::{BeamDiscretisation, ColumnSupports, Need, Resolution, Scene};
+use softbeam_incremental::{
+    BeamDiscretisation, ColumnSupports, DiscreteProblem, Need, Resolution, Scene,
+};
 use softbeam_model::LawKind;
 use std::hint::black_box;
 
@@ -48,6 +52,26 @@ fn bench(c: &mut Criterion) {
                     |b, _| b.iter(|| black_box(d.evaluate(black_box(&u), p, need))),
                 );
             }
+            // As the continuation's corrector assembles: into the storage of the tangent it
+            // no longer needs (zeroed, not allocated; DiscreteProblem::evaluate_reusing).
+            let need = Need {
+                residual: true,
+                tangent: true,
+            };
+            let mut spare = d.evaluate(&u, p, need).expect("admissible").tangent;
+            g.bench_with_input(
+                BenchmarkId::new(format!("{name}/residual+tangent-reusing"), ne),
+                &ne,
+                |b, _| {
+                    b.iter(|| {
+                        let ev = d
+                            .evaluate_reusing(black_box(&u), p, need, spare.take())
+                            .expect("admissible");
+                        black_box(ev.energy);
+                        spare = ev.tangent;
+                    })
+                },
+            );
         }
     }
     g.finish();
