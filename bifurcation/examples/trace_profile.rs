@@ -13,7 +13,8 @@
 //! `cargo run --release -p softbeam-bifurcation --example trace_profile [-- ELEMENTS [strip NY [POINTS]]]`
 //! Profile: `valgrind --tool=callgrind target/release/examples/trace_profile`.
 //! `LAG=x` in the environment sets `ContinuationOptions::lagged_tangent_step` (default `1e-7`);
-//! `SPECIALS=1` prints the special points of the branch after the summary line.
+//! `SPECIALS=1` prints the special points of the branch after the summary line, and the Newton
+//! iterations per point on the points of the step control and on the special points apart.
 
 use softbeam_bifurcation::continuation::{
     fundamental_critical_state, switch_from_critical, ContinuationOptions,
@@ -88,6 +89,29 @@ fn main() {
     );
     if std::env::var_os("SPECIALS").is_some() {
         println!("{:?}", br.lag);
+        // The average split between the points of the step control and the located special
+        // points (whose localisation corrections count in their own point).
+        let (mut plain, mut special) = ((0usize, 0usize), (0usize, 0usize));
+        for q in br.points.iter().skip(1) {
+            let acc = if q.special.is_some() {
+                &mut special
+            } else {
+                &mut plain
+            };
+            *acc = (acc.0 + q.newton_iterations, acc.1 + 1);
+        }
+        let mut hist = [0usize; 8];
+        for q in br.points.iter().skip(1).filter(|q| q.special.is_none()) {
+            hist[q.newton_iterations.min(7)] += 1;
+        }
+        println!("points of the step control by Newton iterations 0..=7+: {hist:?}");
+        println!(
+            "Newton iterations per point: {:.2} on {} points of the step control, {:.2} on {} special points",
+            plain.0 as f64 / plain.1.max(1) as f64,
+            plain.1,
+            special.0 as f64 / special.1.max(1) as f64,
+            special.1
+        );
         for (i, q) in br.points.iter().enumerate() {
             if let Some(sp) = &q.special {
                 println!("point {i}: s = {:.4}, p = {:.6}, {sp:?}", q.s, q.p);
