@@ -97,6 +97,15 @@ impl BandMatrix {
         &mut self.data[j * w..(j + 1) * w]
     }
 
+    /// The stored lower band from column `j` on and its column stride `kd + 1`: entry
+    /// `(j + c + d, j + c)` at `[c * (kd + 1) + d]`, `d = 0..=kd` (for adding an element block
+    /// whose first column is `j` without a bounds check per column).
+    #[inline]
+    pub fn band_from_mut(&mut self, j: usize) -> (&mut [f64], usize) {
+        let w = self.kd + 1;
+        (&mut self.data[j * w..], w)
+    }
+
     /// `c (A - B)` entry by entry (`A = self`), or `None` unless `A` and `B` have the same size
     /// and band. Cost `n (kd + 1)`.
     pub fn scaled_difference(&self, b: &BandMatrix, c: f64) -> Option<BandMatrix> {

@@ -18,6 +18,42 @@
 
 use crate::band::BandMatrix;
 use crate::element::{self, Reference, Work, MAX_LOCAL};
+
+/// An element kernel of [`BeamDiscretisation`]'s loop: `(reference, h, s, law, local dofs,
+/// what to do with the tangent, work) -> energy` ([`element::timoshenko`],
+/// [`element::hermite`]).
+trait ElementKernel<L: ?Sized>:
+    Fn(
+    &Reference,
+    f64,
+    f64,
+    &L,
+    &[f64],
+    element::TangentOut<'_>,
+    &mut Work,
+) -> Result<f64, element::GaussLimit>
+{
+}
+
+impl<L: ?Sized, F> ElementKernel<L> for F where
+    F: Fn(
+        &Reference,
+        f64,
+        f64,
+        &L,
+        &[f64],
+        element::TangentOut<'_>,
+        &mut Work,
+    ) -> Result<f64, element::GaussLimit>
+{
+}
+
+/// [`BeamDiscretisation`]'s element loop compiled with the tangent.
+const WITH_TANGENT: u8 = 1;
+/// ... compiled without it.
+const WITHOUT_TANGENT: u8 = 2;
+/// ... with the tangent decided at run time.
+const RUNTIME_TANGENT: u8 = 0;
 use crate::kinematics::{self, StrainPoint};
 use crate::problem::DiscreteProblem;
 pub use crate::problem::Discretisation;
@@ -771,8 +807,9 @@ impl BeamDiscretisation {
     /// The law's part of the energy, residual and tangent: for each element, the kernel of
     /// [`crate::element`] (`w Phi`, `w B^T J^T f`, `w B^T (J^T C J + sum f_i H_i) B` per Gauss
     /// point), then the scatter. Interior elements (identity dof map) are added straight into
-    /// the band columns; the two end elements go through their support maps,
-    /// `K += T^T k_e T`. Without `need.tangent` no Hessian work is done (the line-search
+    /// the band columns (the Lagrange kernels put each entry there themselves,
+    /// [`element::BandSink`]; the Hermite kernel's local block is added column by column);
+    /// the two end elements go through their support maps, `K += T^T k_e T`. Without `need.tangent` no Hessian work is done (the line-search
     /// trial). No allocation besides the output residual.
     ///
     /// Cost: `O(ne)`; per quadratic Timoshenko element ~2 x 250 flops and 2 law evaluations
@@ -832,74 +869,111 @@ impl BeamDiscretisation {
     ) -> Result<f64, EvalError> {
         let r = &mut *r;
         match self.family {
-            Family::Timoshenko { order: 1 } => self.assemble_with::<6, L>(
+            Family::Timoshenko { order: 1 } => self.assemble_with::<6, true, L>(
                 law,
                 u,
                 tangent,
                 r,
                 k.as_deref_mut(),
                 #[inline(always)]
-                |rf, h, s, law, d, t, wk| element::timoshenko::<2, L>(rf, h, s, law, d, t, wk),
+                |rf, h, s, law, d, out, wk| {
+                    element::timoshenko::<2, 4, L>(rf, h, s, law, d, out, wk)
+                },
             ),
-            Family::Timoshenko { order: 2 } => self.assemble_with::<9, L>(
+            Family::Timoshenko { order: 2 } => self.assemble_with::<9, true, L>(
                 law,
                 u,
                 tangent,
                 r,
                 k.as_deref_mut(),
                 #[inline(always)]
-                |rf, h, s, law, d, t, wk| element::timoshenko::<3, L>(rf, h, s, law, d, t, wk),
+                |rf, h, s, law, d, out, wk| {
+                    element::timoshenko::<3, 8, L>(rf, h, s, law, d, out, wk)
+                },
             ),
-            Family::Timoshenko { order: 3 } => self.assemble_with::<12, L>(
+            Family::Timoshenko { order: 3 } => self.assemble_with::<12, true, L>(
                 law,
                 u,
                 tangent,
                 r,
                 k.as_deref_mut(),
                 #[inline(always)]
-                |rf, h, s, law, d, t, wk| element::timoshenko::<4, L>(rf, h, s, law, d, t, wk),
+                |rf, h, s, law, d, out, wk| {
+                    element::timoshenko::<4, 12, L>(rf, h, s, law, d, out, wk)
+                },
             ),
-            Family::Timoshenko { .. } => self.assemble_with::<15, L>(
+            Family::Timoshenko { .. } => self.assemble_with::<15, true, L>(
                 law,
                 u,
                 tangent,
                 r,
                 k.as_deref_mut(),
                 #[inline(always)]
-                |rf, h, s, law, d, t, wk| element::timoshenko::<5, L>(rf, h, s, law, d, t, wk),
+                |rf, h, s, law, d, out, wk| {
+                    element::timoshenko::<5, 16, L>(rf, h, s, law, d, out, wk)
+                },
             ),
-            Family::EulerBernoulli => self.assemble_with::<8, L>(
+            Family::EulerBernoulli => self.assemble_with::<8, false, L>(
                 law,
                 u,
                 tangent,
                 r,
                 k,
                 #[inline(always)]
-                |rf, h, s, law, d, t, wk| element::hermite(rf, h, s, law, d, t, wk),
+                |rf, h, s, law, d, out, wk| element::hermite(rf, h, s, law, d, out.wanted(), wk),
             ),
         }
     }
 
     /// The element loop of [`BeamDiscretisation::assemble`] for one kernel with `NL` local
-    /// dofs. `r` is empty when the residual is not asked.
+    /// dofs. `r` is empty when the residual is not asked. With `DIRECT` the kernel adds an
+    /// interior element's tangent straight into the band when given the band's columns
+    /// ([`element::BandSink`]); otherwise, and for the end elements, it fills [`Work::ke`]
+    /// and the loop scatters it.
     #[inline(always)]
-    fn assemble_with<const NL: usize, L: SectionLaw + ?Sized>(
+    fn assemble_with<const NL: usize, const DIRECT: bool, L: SectionLaw + ?Sized>(
+        &self,
+        law: &L,
+        u: &[f64],
+        tangent: bool,
+        r: &mut [f64],
+        k: Option<&mut BandMatrix>,
+        kernel: impl ElementKernel<L>,
+    ) -> Result<f64, EvalError> {
+        // The Lagrange kernels: one loop with the tangent and one without (the line-search
+        // trials), each compiled on its own (measured: 36-38 ns per quadratic element for the
+        // residual instead of 46). The Hermite kernel keeps one loop (split, its loop with
+        // the tangent was 4-6% slower).
+        match (DIRECT, tangent) {
+            (true, true) => {
+                self.element_loop::<NL, DIRECT, WITH_TANGENT, L>(law, u, tangent, r, k, &kernel)
+            }
+            (true, false) => {
+                self.element_loop::<NL, DIRECT, WITHOUT_TANGENT, L>(law, u, tangent, r, k, &kernel)
+            }
+            (false, _) => {
+                self.element_loop::<NL, DIRECT, RUNTIME_TANGENT, L>(law, u, tangent, r, k, &kernel)
+            }
+        }
+    }
+
+    /// The loop of [`Self::assemble_with`], with the tangent fixed at compile time by `MODE`
+    /// ([`WITH_TANGENT`], [`WITHOUT_TANGENT`]) or given by `tangent` ([`RUNTIME_TANGENT`]).
+    #[inline(always)]
+    fn element_loop<const NL: usize, const DIRECT: bool, const MODE: u8, L: SectionLaw + ?Sized>(
         &self,
         law: &L,
         u: &[f64],
         tangent: bool,
         r: &mut [f64],
         mut k: Option<&mut BandMatrix>,
-        kernel: impl Fn(
-            &Reference,
-            f64,
-            f64,
-            &L,
-            &[f64],
-            bool,
-            &mut Work,
-        ) -> Result<f64, element::GaussLimit>,
+        kernel: &impl ElementKernel<L>,
     ) -> Result<f64, EvalError> {
+        let tangent = match MODE {
+            WITH_TANGENT => true,
+            WITHOUT_TANGENT => false,
+            _ => tangent,
+        };
         let s = self.scene.slenderness;
         let nloc = NL;
         debug_assert_eq!(nloc, self.nloc());
@@ -917,8 +991,18 @@ impl BeamDiscretisation {
                     &buf[..nloc]
                 }
             };
+            // An interior element's tangent straight into the band's columns g0.. .
+            let out = match (tangent, DIRECT, plain, k.as_deref_mut()) {
+                (false, ..) => element::TangentOut::Skip,
+                (true, true, Some(g0), Some(k)) => {
+                    let (data, w) = k.band_from_mut(g0);
+                    element::TangentOut::Band(element::BandSink { data, w })
+                }
+                _ => element::TangentOut::Local,
+            };
+            let added = matches!(out, element::TangentOut::Band(_));
             energy +=
-                kernel(&self.reference, h, s, law, d, tangent, &mut wk).map_err(|(g, limit)| {
+                kernel(&self.reference, h, s, law, d, out, &mut wk).map_err(|(g, limit)| {
                     EvalError {
                         element: e,
                         x: self.gauss_x(xa, h, g),
@@ -932,7 +1016,7 @@ impl BeamDiscretisation {
                             *rg += ge;
                         }
                     }
-                    if let Some(k) = k.as_deref_mut().filter(|_| tangent) {
+                    if let Some(k) = k.as_deref_mut().filter(|_| tangent && !added) {
                         // Column l2 of k_e's lower band into column g0 + l2 (rows
                         // g0 + l2 ..): whole columns of NL entries, the ones past the
                         // element's last row zero (the band has at least NL - 1

@@ -47,6 +47,64 @@ pub(crate) struct Reference {
     pub d1: [[f64; MAX_NODES]; MAX_GAUSS],
     /// Hermite second derivatives (zero for Lagrange).
     pub d2: [[f64; MAX_NODES]; MAX_GAUSS],
+    /// Lagrange: the products of [`Self::n`] and [`Self::d1`] of the node pairs `i >= j` that
+    /// the tangent blocks of [`timoshenko`] need, [`PairProducts`].
+    pub pairs: PairProducts,
+}
+
+/// Largest number of node pairs `i >= j` of an element (5 nodes: 15), padded to whole 4-wide
+/// vectors.
+pub(crate) const MAX_PAIRS: usize = 16;
+
+/// Per Gauss point `g` and node pair `l = i (i + 1) / 2 + j` (`i >= j`): `dd = D_i D_j`,
+/// `dn = D_i N_j`, `nd = N_i D_j`, `nn = N_i N_j` and `ndn = nd + dn` (`N = n[g]`,
+/// `D = d1[g]`), the same products, rounded the same way, that the blocks would otherwise
+/// form per element; lanes past the last pair are zero. Tabulated once per element family
+/// (they do not depend on the element's length).
+#[derive(Debug, Clone)]
+pub(crate) struct PairProducts {
+    pub dd: [[f64; MAX_PAIRS]; MAX_GAUSS],
+    pub dn: [[f64; MAX_PAIRS]; MAX_GAUSS],
+    pub nd: [[f64; MAX_PAIRS]; MAX_GAUSS],
+    pub nn: [[f64; MAX_PAIRS]; MAX_GAUSS],
+    pub ndn: [[f64; MAX_PAIRS]; MAX_GAUSS],
+}
+
+impl PairProducts {
+    fn zero() -> Self {
+        let z = [[0.0; MAX_PAIRS]; MAX_GAUSS];
+        Self {
+            dd: z,
+            dn: z,
+            nd: z,
+            nn: z,
+            ndn: z,
+        }
+    }
+
+    /// The products of `nodes` nodes at `nq` Gauss points.
+    fn of(
+        n: &[[f64; MAX_NODES]; MAX_GAUSS],
+        d1: &[[f64; MAX_NODES]; MAX_GAUSS],
+        nodes: usize,
+        nq: usize,
+    ) -> Self {
+        let mut t = Self::zero();
+        for g in 0..nq {
+            let (nv, dv) = (&n[g], &d1[g]);
+            for i in 0..nodes {
+                for j in 0..=i {
+                    let l = i * (i + 1) / 2 + j;
+                    t.dd[g][l] = dv[i] * dv[j];
+                    t.dn[g][l] = dv[i] * nv[j];
+                    t.nd[g][l] = nv[i] * dv[j];
+                    t.nn[g][l] = nv[i] * nv[j];
+                    t.ndn[g][l] = t.nd[g][l] + t.dn[g][l];
+                }
+            }
+        }
+        t
+    }
 }
 
 impl Reference {
@@ -60,6 +118,7 @@ impl Reference {
                 r.d1[g][i] = dn[i] * 2.0;
             }
         }
+        r.pairs = PairProducts::of(&r.n, &r.d1, order + 1, r.nq);
         r
     }
 
@@ -84,6 +143,7 @@ impl Reference {
             n: [[0.0; MAX_NODES]; MAX_GAUSS],
             d1: [[0.0; MAX_NODES]; MAX_GAUSS],
             d2: [[0.0; MAX_NODES]; MAX_GAUSS],
+            pairs: PairProducts::zero(),
         };
         r.xi[..nq].copy_from_slice(&x);
         r.w[..nq].copy_from_slice(&w);
@@ -129,12 +189,67 @@ impl Work {
     }
 }
 
+/// Where [`timoshenko`] puts entry `(col + off, col)` of its lower triangle (`off >= 0`,
+/// local indices): the element's own band-layout block [`Work::ke`] (overwritten), or
+/// straight into the global band from the element's first column (added; interior elements,
+/// whose dof map is the identity), which saves writing and re-reading the local block.
+pub(crate) trait TangentSink {
+    fn put(&mut self, col: usize, off: usize, v: f64);
+}
+
+/// [`Work::ke`]'s layout: `ke[col * nl + off]`, overwritten.
+struct LocalSink<'a> {
+    ke: &'a mut [f64],
+    nl: usize,
+}
+
+impl TangentSink for LocalSink<'_> {
+    #[inline(always)]
+    fn put(&mut self, col: usize, off: usize, v: f64) {
+        self.ke[col * self.nl + off] = v;
+    }
+}
+
+/// The global band's columns from the element's first one (`data[col * w + off]`, `w` the
+/// band's `kd + 1`, [`crate::band::BandMatrix::band_from_mut`]), added to.
+pub(crate) struct BandSink<'a> {
+    pub data: &'a mut [f64],
+    pub w: usize,
+}
+
+impl TangentSink for BandSink<'_> {
+    #[inline(always)]
+    fn put(&mut self, col: usize, off: usize, v: f64) {
+        self.data[col * self.w + off] += v;
+    }
+}
+
+/// What a kernel does with its tangent.
+pub(crate) enum TangentOut<'a> {
+    /// No tangent (the residual alone: the line-search trial).
+    Skip,
+    /// Into [`Work::ke`].
+    Local,
+    /// Added straight into the global band ([`BandSink`]; kernels that cannot, the Hermite
+    /// one, fill [`Work::ke`] instead and the caller must not be told otherwise).
+    Band(BandSink<'a>),
+}
+
+impl TangentOut<'_> {
+    /// True unless [`TangentOut::Skip`].
+    #[inline(always)]
+    pub fn wanted(&self) -> bool {
+        !matches!(self, TangentOut::Skip)
+    }
+}
+
 /// A law limit at Gauss point `g` of the element.
 pub(crate) type GaussLimit = (usize, LawLimit);
 
 /// Timoshenko element with `N` nodes (degree `N - 1`, `N - 1` Gauss points): returns the
-/// element energy and fills `wk.ge` (and the lower band of `wk.ke` if `tangent`, see
-/// [`Work`]) from the local dofs `d` (`3 N` of them).
+/// element energy and fills `wk.ge` (and the tangent as `out` says: the lower band of
+/// `wk.ke`, see [`Work`], or added straight into the global band, [`BandSink`]) from the
+/// local dofs `d` (`3 N` of them). `P`: the lanes of [`timoshenko_blocks`].
 ///
 /// The columns of `B` for node `j` are `dN_j/dX e_0`, `dN_j/dX e_1`, `N_j e_2 + dN_j/dX e_3`;
 /// with `dN_j/dX = D_j / h` (`D_j` the tabulated `2 dN_j/dxi`) the `1/h` factors are folded
@@ -147,15 +262,16 @@ pub(crate) type GaussLimit = (usize, LawLimit);
 /// residual; with the tangent ~50 flops for `H~` plus ~30 flops per node pair `i >= j`
 /// (quadratic element: ~230 flops per Gauss point).
 #[inline(always)]
-pub(crate) fn timoshenko<const N: usize, L: SectionLaw + ?Sized>(
+pub(crate) fn timoshenko<const N: usize, const P: usize, L: SectionLaw + ?Sized>(
     rf: &Reference,
     h: f64,
     s: f64,
     law: &L,
     d: &[f64],
-    tangent: bool,
+    out: TangentOut<'_>,
     wk: &mut Work,
 ) -> Result<f64, GaussLimit> {
+    let tangent = out.wanted();
     let nl = 3 * N;
     let nq = N - 1;
     debug_assert_eq!(rf.nq, nq);
@@ -201,50 +317,129 @@ pub(crate) fn timoshenko<const N: usize, L: SectionLaw + ?Sized>(
         }
     }
     wk.ge[..nl].copy_from_slice(&ge[..nl]);
-    if tangent {
-        let ke = &mut wk.ke;
-        for i in 0..N {
-            for j in 0..=i {
-                // Entries k[a][b] of block (i, j); a >= b suffices on the diagonal block.
-                let mut k = [[0.0; 3]; 3];
-                for (g, hg) in hs.iter().enumerate().take(nq) {
-                    let (nv, dv) = (&rf.n[g], &rf.d1[g]);
-                    let dd = dv[i] * dv[j];
-                    let dn = dv[i] * nv[j];
-                    let nd = nv[i] * dv[j];
-                    let nn = nv[i] * nv[j];
-                    let [h00, h10, h11, h20, h21, h22, h30, h31, h32, h33] = *hg;
-                    k[0][0] += dd * h00;
-                    k[1][0] += dd * h10;
-                    k[1][1] += dd * h11;
-                    k[2][0] += nd * h20 + dd * h30;
-                    k[2][1] += nd * h21 + dd * h31;
-                    k[2][2] += nn * h22 + (nd + dn) * h32 + dd * h33;
-                    if i != j {
-                        k[0][1] += dd * h10;
-                        k[0][2] += dn * h20 + dd * h30;
-                        k[1][2] += dn * h21 + dd * h31;
-                    }
-                }
-                // Entry (3 i + a, 3 j + b) at column 3 j + b, offset 3 (i - j) + a - b.
-                let o = 3 * (i - j);
-                let c0 = 3 * j * nl + o;
-                let (c1, c2) = (c0 + nl, c0 + 2 * nl);
-                ke[c0] = k[0][0];
-                ke[c0 + 1] = k[1][0];
-                ke[c0 + 2] = k[2][0];
-                ke[c1] = k[1][1];
-                ke[c1 + 1] = k[2][1];
-                ke[c2] = k[2][2];
-                if i != j {
-                    ke[c1 - 1] = k[0][1];
-                    ke[c2 - 2] = k[0][2];
-                    ke[c2 - 1] = k[1][2];
-                }
+    match out {
+        TangentOut::Skip => {}
+        TangentOut::Local => {
+            timoshenko_blocks::<N, P>(rf, &hs, &mut LocalSink { ke: &mut wk.ke, nl })
+        }
+        TangentOut::Band(mut sink) => timoshenko_blocks::<N, P>(rf, &hs, &mut sink),
+    }
+    Ok(energy)
+}
+
+/// The tangent blocks of [`timoshenko`] from the scaled Gauss-point Hessians `hs` (packed
+/// lower triangles of `H~`), each entry put once into `sink`. Block `(i, j)`, `i >= j`, entry
+/// `(a, b)` is `k_ab = sum_g c_a(i)^T H~_g c_b(j)`, e.g.
+/// `k_22 = sum_g N_i N_j H~_22 + (N_i D_j + D_i N_j) H~_32 + D_i D_j H~_33`; the products of
+/// the tabulated values come from [`PairProducts`], and the nine entries of all `P` pair
+/// lanes (`P >= N (N + 1) / 2`, a multiple of 4) are summed together, lane by lane, in the
+/// order of the one-block-at-a-time loop (so the same bits). The diagonal blocks' upper
+/// entries are summed and not put.
+///
+/// Cost: `nq x 9 x P` lanes of about two flops (quadratic: 2 x 9 x 8 four-wide multiply-adds
+/// in 36 vector operations), then `9 N (N - 1) / 2 + 6 N` puts.
+#[inline(always)]
+fn timoshenko_blocks<const N: usize, const P: usize>(
+    rf: &Reference,
+    hs: &[[f64; 10]; MAX_GAUSS],
+    sink: &mut impl TangentSink,
+) {
+    const { assert!(P <= MAX_PAIRS && P >= N * (N + 1) / 2) };
+    let nq = N - 1;
+    let t = &rf.pairs;
+    let mut k = [[0.0f64; P]; 9];
+    for (g, hg) in hs.iter().enumerate().take(nq) {
+        let [h00, h10, h11, h20, h21, h22, h30, h31, h32, h33] = *hg;
+        let (dd, dn, nd, nn, ndn) = (
+            &t.dd[g][..P],
+            &t.dn[g][..P],
+            &t.nd[g][..P],
+            &t.nn[g][..P],
+            &t.ndn[g][..P],
+        );
+        let [k00, k10, k11, k20, k21, k22, k01, k02, k12] = &mut k;
+        for l in 0..P {
+            k00[l] += dd[l] * h00;
+            k10[l] += dd[l] * h10;
+            k11[l] += dd[l] * h11;
+            k20[l] += nd[l] * h20 + dd[l] * h30;
+            k21[l] += nd[l] * h21 + dd[l] * h31;
+            k22[l] += nn[l] * h22 + ndn[l] * h32 + dd[l] * h33;
+            k01[l] += dd[l] * h10;
+            k02[l] += dn[l] * h20 + dd[l] * h30;
+            k12[l] += dn[l] * h21 + dd[l] * h31;
+        }
+    }
+    let [k00, k10, k11, k20, k21, k22, k01, k02, k12] = &k;
+    for i in 0..N {
+        for j in 0..=i {
+            let l = i * (i + 1) / 2 + j;
+            // Entry (3 i + a, 3 j + b) at column 3 j + b, offset 3 (i - j) + a - b.
+            let o = 3 * (i - j);
+            let c = 3 * j;
+            sink.put(c, o, k00[l]);
+            sink.put(c, o + 1, k10[l]);
+            sink.put(c, o + 2, k20[l]);
+            sink.put(c + 1, o, k11[l]);
+            sink.put(c + 1, o + 1, k21[l]);
+            sink.put(c + 2, o, k22[l]);
+            if i != j {
+                sink.put(c + 1, o - 1, k01[l]);
+                sink.put(c + 2, o - 2, k02[l]);
+                sink.put(c + 2, o - 1, k12[l]);
             }
         }
     }
-    Ok(energy)
+}
+
+/// The tangent blocks one at a time, as they were before [`PairProducts`]: the reference
+/// that [`timoshenko_blocks`] must match bit for bit.
+#[cfg(test)]
+fn timoshenko_blocks_one_by_one<const N: usize>(
+    rf: &Reference,
+    hs: &[[f64; 10]; MAX_GAUSS],
+    sink: &mut impl TangentSink,
+) {
+    let nq = N - 1;
+    for i in 0..N {
+        for j in 0..=i {
+            // Entries k[a][b] of block (i, j); a >= b suffices on the diagonal block.
+            let mut k = [[0.0; 3]; 3];
+            for (g, hg) in hs.iter().enumerate().take(nq) {
+                let (nv, dv) = (&rf.n[g], &rf.d1[g]);
+                let dd = dv[i] * dv[j];
+                let dn = dv[i] * nv[j];
+                let nd = nv[i] * dv[j];
+                let nn = nv[i] * nv[j];
+                let [h00, h10, h11, h20, h21, h22, h30, h31, h32, h33] = *hg;
+                k[0][0] += dd * h00;
+                k[1][0] += dd * h10;
+                k[1][1] += dd * h11;
+                k[2][0] += nd * h20 + dd * h30;
+                k[2][1] += nd * h21 + dd * h31;
+                k[2][2] += nn * h22 + (nd + dn) * h32 + dd * h33;
+                if i != j {
+                    k[0][1] += dd * h10;
+                    k[0][2] += dn * h20 + dd * h30;
+                    k[1][2] += dn * h21 + dd * h31;
+                }
+            }
+            // Entry (3 i + a, 3 j + b) at column 3 j + b, offset 3 (i - j) + a - b.
+            let o = 3 * (i - j);
+            let c = 3 * j;
+            sink.put(c, o, k[0][0]);
+            sink.put(c, o + 1, k[1][0]);
+            sink.put(c, o + 2, k[2][0]);
+            sink.put(c + 1, o, k[1][1]);
+            sink.put(c + 1, o + 1, k[2][1]);
+            sink.put(c + 2, o, k[2][2]);
+            if i != j {
+                sink.put(c + 1, o - 1, k[0][1]);
+                sink.put(c + 2, o - 2, k[0][2]);
+                sink.put(c + 2, o - 1, k[1][2]);
+            }
+        }
+    }
 }
 
 /// Local dof `l` of a Hermite element: the shape function `k` it multiplies and the rows
@@ -324,4 +519,68 @@ pub(crate) fn hermite<L: SectionLaw + ?Sized>(
         }
     }
     Ok(energy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pseudo-random values in [-1, 1) (xorshift64*), reproducible.
+    fn values(seed: u64, n: usize) -> Vec<f64> {
+        let mut x = seed;
+        (0..n)
+            .map(|_| {
+                x ^= x >> 12;
+                x ^= x << 25;
+                x ^= x >> 27;
+                (x.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    /// The tangent blocks of `N` nodes with `P` lanes: the tabulated, lane-by-lane sums give
+    /// the one-block-at-a-time loop's entries bit for bit, into the local block and added
+    /// straight into a band (stride `w > 3 N`, as in the global band) alike.
+    fn blocks_match<const N: usize, const P: usize>(seed: u64) {
+        let rf = Reference::lagrange(N - 1);
+        let nl = 3 * N;
+        let v = values(seed, 10 * MAX_GAUSS);
+        let mut hs = [[0.0; 10]; MAX_GAUSS];
+        for (g, h) in hs.iter_mut().enumerate() {
+            h.copy_from_slice(&v[10 * g..10 * g + 10]);
+        }
+        let mut ke_ref = [0.0; MAX_LOCAL * MAX_LOCAL];
+        timoshenko_blocks_one_by_one::<N>(
+            &rf,
+            &hs,
+            &mut LocalSink {
+                ke: &mut ke_ref,
+                nl,
+            },
+        );
+        let mut ke = [0.0; MAX_LOCAL * MAX_LOCAL];
+        timoshenko_blocks::<N, P>(&rf, &hs, &mut LocalSink { ke: &mut ke, nl });
+        for (a, b) in ke.iter().zip(&ke_ref) {
+            assert_eq!(a.to_bits(), b.to_bits(), "N = {N}");
+        }
+        let w = nl + 3;
+        let mut band = vec![0.0; nl * w];
+        timoshenko_blocks::<N, P>(&rf, &hs, &mut BandSink { data: &mut band, w });
+        for c in 0..nl {
+            for off in 0..w {
+                let want = if off < nl { ke_ref[c * nl + off] } else { 0.0 };
+                assert_eq!(band[c * w + off].to_bits(), want.to_bits(), "N = {N}");
+            }
+        }
+    }
+
+    #[test]
+    fn tabulated_blocks_match_the_block_loop_bit_for_bit() {
+        for seed in [1u64, 0x9e37_79b9_7f4a_7c15, 12345] {
+            blocks_match::<2, 4>(seed);
+            blocks_match::<3, 8>(seed);
+            blocks_match::<4, 12>(seed);
+            blocks_match::<5, 16>(seed);
+        }
+    }
 }
