@@ -251,7 +251,10 @@ impl BandMatrix {
     ///
     /// Kernels: the half-bandwidths of the beam elements (5, 7, 8, 11, 14) run a kernel with
     /// `kd` fixed at compile time that keeps the next pivot column in registers (the chain
-    /// never goes through memory); other `kd` (the strip) run the generic column loop. On
+    /// never goes through memory); other `kd` (the strip) run the generic column loop, two
+    /// columns at a time where both have a whole band below them ([`factor_two_columns`]:
+    /// each trailing entry is loaded and stored once per two pivots; measured with
+    /// `band_profile 200 400 KD`, n = 1200: kd 40 197 -> 183 us, kd 139 1385 -> 1152 us). On
     /// x86-64 CPUs with AVX2 and FMA (detected at run time, `pulp::x86::V3`) the kernels are
     /// compiled for that instruction set and every `K_ik -= K_ij L_kj` is one fused
     /// multiply-add (one rounding); elsewhere it is a multiply and a subtraction, and the
@@ -305,7 +308,14 @@ impl BandMatrix {
                 0,
             )
         });
-        for j in done..n {
+        // Two columns at a time while both have a whole band below them (and there is a
+        // band: kd >= 1), then one at a time.
+        let mut j = done;
+        while kd > 0 && j + kd + 2 <= n {
+            factor_two_columns::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio)?;
+            j += 2;
+        }
+        for j in j..n {
             factor_column::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio)?;
         }
         Ok(BandLdlt {
@@ -496,6 +506,85 @@ fn factor_column<M: Madd>(
         }
     }
     *max_ratio = max_ratio.max(colmax[j] / dj.abs());
+    Ok(())
+}
+
+/// Columns `j` and `j + 1` of the factorisation (any bandwidth `kd >= 1`; `j + kd + 2 <= n`, so both
+/// have `kd` sub-diagonal rows): pivot `j` and its update of column `j + 1`, pivot `j + 1`,
+/// then the trailing columns `j + 2 ..= j + kd + 1` receive the updates of both pivots in one
+/// pass (`K_ri -= C_rj L_ij`, then `K_ri -= C_r,j+1 L_i,j+1`, `C` the columns before their
+/// division): each trailing entry is loaded and stored once for the two pivots instead of
+/// twice. Every entry receives the same operations in the same order as from two calls of
+/// [`factor_column`], so the factor is the same bit for bit.
+#[inline(always)]
+fn factor_two_columns<M: Madd>(
+    l: &mut [f64],
+    colmax: &[f64],
+    j: usize,
+    kd: usize,
+    n: usize,
+    max_ratio: &mut f64,
+) -> Result<(), BandError> {
+    let w = kd + 1;
+    let pivot = |row: usize, value: f64| -> Result<(), BandError> {
+        if !(value.is_finite()) || value == 0.0 {
+            Err(BandError::ZeroPivot { row, n, value })
+        } else {
+            Ok(())
+        }
+    };
+    let mut stack = [[0.0f64; 64]; 4];
+    let mut heap = Vec::new();
+    let [c0, l0, c1, l1]: [&mut [f64]; 4] = if kd <= 64 {
+        let [a, b, c, d] = &mut stack;
+        [&mut a[..kd], &mut b[..kd], &mut c[..kd], &mut d[..kd]]
+    } else {
+        heap.resize(4 * kd, 0.0);
+        let (a, rest) = heap.split_at_mut(kd);
+        let (b, rest) = rest.split_at_mut(kd);
+        let (c, d) = rest.split_at_mut(kd);
+        [a, b, c, d]
+    };
+    // Pivot j: C_rj (rows j+1..=j+kd) and L_rj = C_rj / D_j.
+    let b0 = j * w;
+    let dj = l[b0];
+    pivot(j, dj)?;
+    c0.copy_from_slice(&l[b0 + 1..b0 + w]);
+    for (lv, cv) in l0.iter_mut().zip(c0.iter()) {
+        *lv = cv / dj;
+    }
+    l[b0 + 1..b0 + w].copy_from_slice(l0);
+    // Column j + 1, rows j+1..=j+kd: pivot j's update.
+    let b1 = (j + 1) * w;
+    let lj1 = l0[0];
+    for (x, cr) in l[b1..b1 + kd].iter_mut().zip(c0.iter()) {
+        *x = M::nmadd(*x, *cr, lj1);
+    }
+    // Pivot j + 1.
+    let dj1 = l[b1];
+    pivot(j + 1, dj1)?;
+    c1.copy_from_slice(&l[b1 + 1..b1 + w]);
+    for (lv, cv) in l1.iter_mut().zip(c1.iter()) {
+        *lv = cv / dj1;
+    }
+    l[b1 + 1..b1 + w].copy_from_slice(l1);
+    // Columns i = j + 1 + e, e = 1..=kd: offsets o = 0..kd-e from both pivots (j's rows end
+    // at j + kd, one before j + 1's), offset kd - e from pivot j + 1 alone.
+    for e in 1..=kd {
+        let bi = (j + 1 + e) * w;
+        let m = kd - e;
+        let col = &mut l[bi..bi + m + 1];
+        let le = l1[e - 1];
+        if e < kd {
+            let lje = l0[e];
+            for ((x, a), b) in col[..m].iter_mut().zip(&c0[e..]).zip(&c1[e - 1..]) {
+                *x = M::nmadd(M::nmadd(*x, *a, lje), *b, le);
+            }
+        }
+        col[m] = M::nmadd(col[m], c1[kd - 1], le);
+    }
+    *max_ratio = max_ratio.max(colmax[j] / dj.abs());
+    *max_ratio = max_ratio.max(colmax[j + 1] / dj1.abs());
     Ok(())
 }
 
@@ -1016,8 +1105,20 @@ mod tests {
     #[test]
     fn portable_factor_matches_reference_bit_for_bit() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-        for kd in [1usize, 3, 5, 7, 8, 11, 13, 14] {
-            for n in [1usize, 2, kd, kd + 1, kd + 2, 2 * kd + 3, 57] {
+        // kd 13, 40, 70 (generic kernels, two columns at a time then one: the strip's bands
+        // are wider still); n = 2 kd + 3 and 2 kd + 4 end the pairs on either parity.
+        for kd in [0usize, 1, 3, 5, 7, 8, 11, 13, 14, 40, 70] {
+            for n in [
+                1usize,
+                2,
+                kd,
+                kd + 1,
+                kd + 2,
+                2 * kd + 3,
+                2 * kd + 4,
+                57,
+                200,
+            ] {
                 for dominant in [true, false] {
                     let k = random_band(n, kd, dominant, 0.5, &mut rng);
                     let (l_ref, g_ref) = reference_ldlt(&k);
