@@ -1071,17 +1071,39 @@ impl StripDiscretisation {
                 }
             }
             if let Some(k) = k.as_mut() {
-                for l1 in 0..nl {
-                    let m1 = map_of(l1);
-                    for l2 in 0..nl {
-                        let v = ke[l1 * nl + l2];
-                        if v == 0.0 {
-                            continue;
+                // Where every local dof has one (global dof, coefficient), as in every element
+                // away from supports and plates: the same operations in the same order,
+                // without walking the maps per entry.
+                let mut one = [(0usize, 0.0f64); MAX_NL];
+                let mut single = true;
+                for (l, slot) in one[..nl].iter_mut().enumerate() {
+                    match map_of(l) {
+                        [e] => *slot = *e,
+                        _ => single = false,
+                    }
+                }
+                if single {
+                    for (l1, row) in ke.chunks_exact(nl).enumerate() {
+                        let (g1, c1) = one[l1];
+                        for (&v, &(g2, c2)) in row.iter().zip(&one[..nl]) {
+                            if v != 0.0 && g1 >= g2 {
+                                k.add(g1, g2, c1 * c2 * v);
+                            }
                         }
-                        for &(g1, c1) in m1 {
-                            for &(g2, c2) in map_of(l2) {
-                                if g1 >= g2 {
-                                    k.add(g1, g2, c1 * c2 * v);
+                    }
+                } else {
+                    for l1 in 0..nl {
+                        let m1 = map_of(l1);
+                        for l2 in 0..nl {
+                            let v = ke[l1 * nl + l2];
+                            if v == 0.0 {
+                                continue;
+                            }
+                            for &(g1, c1) in m1 {
+                                for &(g2, c2) in map_of(l2) {
+                                    if g1 >= g2 {
+                                        k.add(g1, g2, c1 * c2 * v);
+                                    }
                                 }
                             }
                         }
