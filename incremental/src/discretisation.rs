@@ -18,6 +18,17 @@
 
 use crate::band::BandMatrix;
 use crate::element::{self, Reference, Work, MAX_LOCAL};
+use crate::kinematics::{self, StrainPoint};
+use crate::problem::DiscreteProblem;
+pub use crate::problem::Discretisation;
+use crate::quadrature::gauss_legendre;
+use crate::scene::{End, LoadKind, Scene, SceneError, Support};
+use crate::shape;
+use nalgebra::Vector4;
+use softbeam_model::{
+    Constraint, EulerBernoulli, LawKind, LawLimit, SectionLaw, Strain, Timoshenko,
+};
+use thiserror::Error;
 
 /// An element kernel of [`BeamDiscretisation`]'s loop: `(reference, h, s, law, local dofs,
 /// what to do with the tangent, work) -> energy` ([`element::timoshenko`],
@@ -54,17 +65,6 @@ const WITH_TANGENT: u8 = 1;
 const WITHOUT_TANGENT: u8 = 2;
 /// ... with the tangent decided at run time.
 const RUNTIME_TANGENT: u8 = 0;
-use crate::kinematics::{self, StrainPoint};
-use crate::problem::DiscreteProblem;
-pub use crate::problem::Discretisation;
-use crate::quadrature::gauss_legendre;
-use crate::scene::{End, LoadKind, Scene, SceneError, Support};
-use crate::shape;
-use nalgebra::Vector4;
-use softbeam_model::{
-    Constraint, EulerBernoulli, LawKind, LawLimit, SectionLaw, Strain, Timoshenko,
-};
-use thiserror::Error;
 
 /// Which element family a scene uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -809,8 +809,9 @@ impl BeamDiscretisation {
     /// point), then the scatter. Interior elements (identity dof map) are added straight into
     /// the band columns (the Lagrange kernels put each entry there themselves,
     /// [`element::BandSink`]; the Hermite kernel's local block is added column by column);
-    /// the two end elements go through their support maps, `K += T^T k_e T`. Without `need.tangent` no Hessian work is done (the line-search
-    /// trial). No allocation besides the output residual.
+    /// the two end elements go through their support maps, `K += T^T k_e T`. Without
+    /// `need.tangent` no Hessian work is done (the line-search trial). No allocation besides
+    /// the output residual.
     ///
     /// Cost: `O(ne)`; per quadratic Timoshenko element ~2 x 250 flops and 2 law evaluations
     /// with the tangent, ~2 x 40 flops and 2 law evaluations without.
