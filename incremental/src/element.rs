@@ -230,8 +230,8 @@ pub(crate) enum TangentOut<'a> {
     Skip,
     /// Into [`Work::ke`].
     Local,
-    /// Added straight into the global band ([`BandSink`]; kernels that cannot, the Hermite
-    /// one, fill [`Work::ke`] instead and the caller must not be told otherwise).
+    /// Added straight into the global band ([`BandSink`]). Only [`timoshenko`] takes it; the
+    /// element loop never passes it to [`hermite`], which fills [`Work::ke`].
     Band(BandSink<'a>),
 }
 
