@@ -252,7 +252,7 @@ impl BandMatrix {
     /// Kernels: the half-bandwidths of the beam elements (5, 7, 8, 11, 14) run a kernel with
     /// `kd` fixed at compile time that keeps the next pivot column in registers (the chain
     /// never goes through memory); other `kd` (the strip) run the generic column loop, two
-    /// columns at a time where both have a whole band below them ([`factor_two_columns`]:
+    /// columns at a time where both have a whole band below them (`factor_two_columns`:
     /// each trailing entry is loaded and stored once per two pivots; measured with
     /// `band_profile 200 400 KD`, n = 1200: kd 40 197 -> 183 us, kd 139 1385 -> 1152 us). On
     /// x86-64 CPUs with AVX2 and FMA (detected at run time, `pulp::x86::V3`) the kernels are
