@@ -308,15 +308,25 @@ impl BandMatrix {
                 0,
             )
         });
+        // The column kernels' copies of the undivided columns and multipliers (4 kd numbers),
+        // once per factorisation: on the stack for the beams' bands, else one allocation.
+        let mut small = [0.0f64; 64];
+        let mut big = Vec::new();
+        let scratch: &mut [f64] = if 4 * kd <= small.len() {
+            &mut small[..4 * kd]
+        } else {
+            big.resize(4 * kd, 0.0);
+            &mut big
+        };
         // Two columns at a time while both have a whole band below them (and there is a
         // band: kd >= 1), then one at a time.
         let mut j = done;
         while kd > 0 && j + kd + 2 <= n {
-            factor_two_columns::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio)?;
+            factor_two_columns::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio, scratch)?;
             j += 2;
         }
         for j in j..n {
-            factor_column::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio)?;
+            factor_column::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio, scratch)?;
         }
         Ok(BandLdlt {
             n,
@@ -462,9 +472,20 @@ fn copy_into(storage: &mut Option<Vec<f64>>, src: &[f64]) -> Vec<f64> {
     }
 }
 
+/// `Err(ZeroPivot)` unless the pivot `value` of row `row` (of `n`) is finite and non-zero.
+#[inline(always)]
+fn check_pivot(row: usize, n: usize, value: f64) -> Result<(), BandError> {
+    if !(value.is_finite()) || value == 0.0 {
+        Err(BandError::ZeroPivot { row, n, value })
+    } else {
+        Ok(())
+    }
+}
+
 /// One column `j` of the factorisation (any bandwidth; also the last columns of the fixed
 /// kernels, whose sub-diagonal part is shorter): the updates of the trailing band are
-/// contiguous axpys of length `m + 1 - d`.
+/// contiguous axpys of length `m + 1 - d`. `scratch` holds at least `kd` numbers (the
+/// column's copy).
 #[inline(always)]
 fn factor_column<M: Madd>(
     l: &mut [f64],
@@ -473,28 +494,16 @@ fn factor_column<M: Madd>(
     kd: usize,
     n: usize,
     max_ratio: &mut f64,
+    scratch: &mut [f64],
 ) -> Result<(), BandError> {
     let w = kd + 1;
     let base = j * w;
     let dj = l[base];
-    if !(dj.is_finite()) || dj == 0.0 {
-        return Err(BandError::ZeroPivot {
-            row: j,
-            n,
-            value: dj,
-        });
-    }
+    check_pivot(j, n, dj)?;
     let m = kd.min(n - 1 - j);
     // Column j below the diagonal holds D_j * L_ij; convert to L_ij and update the trailing
     // band: K_ik -= (D_j L_ij) L_kj.
-    let mut col = [0.0f64; 64];
-    let mut heap = Vec::new();
-    let c: &mut [f64] = if m <= 64 {
-        &mut col[..m]
-    } else {
-        heap.resize(m, 0.0);
-        &mut heap[..]
-    };
+    let c = &mut scratch[..m];
     c.copy_from_slice(&l[base + 1..base + 1 + m]);
     for d in 1..=m {
         let lij = c[d - 1] / dj;
@@ -509,13 +518,15 @@ fn factor_column<M: Madd>(
     Ok(())
 }
 
-/// Columns `j` and `j + 1` of the factorisation (any bandwidth `kd >= 1`; `j + kd + 2 <= n`, so both
-/// have `kd` sub-diagonal rows): pivot `j` and its update of column `j + 1`, pivot `j + 1`,
-/// then the trailing columns `j + 2 ..= j + kd + 1` receive the updates of both pivots in one
-/// pass (`K_ri -= C_rj L_ij`, then `K_ri -= C_r,j+1 L_i,j+1`, `C` the columns before their
-/// division): each trailing entry is loaded and stored once for the two pivots instead of
-/// twice. Every entry receives the same operations in the same order as from two calls of
-/// [`factor_column`], so the factor is the same bit for bit.
+/// Columns `j` and `j + 1` of the factorisation (any bandwidth `kd >= 1`; `j + kd + 2 <= n`,
+/// so both have `kd` sub-diagonal rows): pivot `j` and its update of column `j + 1`, pivot
+/// `j + 1`, then the trailing columns `j + 2 ..= j + kd + 1` receive the updates of both
+/// pivots in one pass (`K_ri -= C_rj L_ij`, then `K_ri -= C_r,j+1 L_i,j+1`, `C` the columns
+/// before their division): each trailing entry is loaded and stored once for the two pivots
+/// instead of twice. Every entry receives the same operations in the same order as from two
+/// calls of [`factor_column`], so the factor is the same bit for bit. `scratch` holds at
+/// least `4 kd` numbers (both columns before and after their division).
+#[allow(clippy::too_many_arguments)] // factor_column's arguments and its scratch
 #[inline(always)]
 fn factor_two_columns<M: Madd>(
     l: &mut [f64],
@@ -524,31 +535,16 @@ fn factor_two_columns<M: Madd>(
     kd: usize,
     n: usize,
     max_ratio: &mut f64,
+    scratch: &mut [f64],
 ) -> Result<(), BandError> {
     let w = kd + 1;
-    let pivot = |row: usize, value: f64| -> Result<(), BandError> {
-        if !(value.is_finite()) || value == 0.0 {
-            Err(BandError::ZeroPivot { row, n, value })
-        } else {
-            Ok(())
-        }
-    };
-    let mut stack = [[0.0f64; 64]; 4];
-    let mut heap = Vec::new();
-    let [c0, l0, c1, l1]: [&mut [f64]; 4] = if kd <= 64 {
-        let [a, b, c, d] = &mut stack;
-        [&mut a[..kd], &mut b[..kd], &mut c[..kd], &mut d[..kd]]
-    } else {
-        heap.resize(4 * kd, 0.0);
-        let (a, rest) = heap.split_at_mut(kd);
-        let (b, rest) = rest.split_at_mut(kd);
-        let (c, d) = rest.split_at_mut(kd);
-        [a, b, c, d]
-    };
+    let (c0, rest) = scratch[..4 * kd].split_at_mut(kd);
+    let (l0, rest) = rest.split_at_mut(kd);
+    let (c1, l1) = rest.split_at_mut(kd);
     // Pivot j: C_rj (rows j+1..=j+kd) and L_rj = C_rj / D_j.
     let b0 = j * w;
     let dj = l[b0];
-    pivot(j, dj)?;
+    check_pivot(j, n, dj)?;
     c0.copy_from_slice(&l[b0 + 1..b0 + w]);
     for (lv, cv) in l0.iter_mut().zip(c0.iter()) {
         *lv = cv / dj;
@@ -562,7 +558,7 @@ fn factor_two_columns<M: Madd>(
     }
     // Pivot j + 1.
     let dj1 = l[b1];
-    pivot(j + 1, dj1)?;
+    check_pivot(j + 1, n, dj1)?;
     c1.copy_from_slice(&l[b1 + 1..b1 + w]);
     for (lv, cv) in l1.iter_mut().zip(c1.iter()) {
         *lv = cv / dj1;
@@ -637,13 +633,7 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
     for j in 0..cols {
         // Columns j..=j+KD (entries (j + d) * w + (r - d), r <= KD, relative).
         let win = &mut l[j * w..(j + KD + 1) * w];
-        if !(dj.is_finite()) || dj == 0.0 {
-            return Err(BandError::ZeroPivot {
-                row: j,
-                n,
-                value: dj,
-            });
-        }
+        check_pivot(j, n, dj)?;
         let mut lv = [0.0f64; KD];
         for (v, cr) in lv.iter_mut().zip(&cp[..KD]) {
             *v = cr / dj;
