@@ -7,7 +7,9 @@
 //! cost. Without pivoting the factorisation is backward stable for definite matrices; when a
 //! pivot is tiny relative to its column (an indefinite matrix near a singular leading minor),
 //! [`BandLdlt::pivot_growth`] is large and the caller falls back to a pivoted sparse LU (faer),
-//! see [`crate::linsolve`].
+//! see [`crate::linsolve`]. Narrow bands (the beams') are factored by column kernels, bands
+//! of `kd >= BLOCKED_MIN_KD` (the strip's) by panels whose update of the trailing block is one
+//! faer matrix product (`factor_blocked`).
 
 use thiserror::Error;
 
@@ -320,6 +322,15 @@ impl BandMatrix {
         };
         // Two columns at a time while both have a whole band below them (and there is a
         // band: kd >= 1), then one at a time.
+        if kd >= BLOCKED_MIN_KD && done == 0 {
+            factor_blocked::<M>(&mut l, &colmax, kd, n, &mut max_ratio)?;
+            return Ok(BandLdlt {
+                n,
+                kd,
+                l,
+                pivot_growth: max_ratio,
+            });
+        }
         let mut j = done;
         while kd > 0 && j + kd + 2 <= n {
             factor_two_columns::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio, scratch)?;
@@ -480,6 +491,111 @@ fn check_pivot(row: usize, n: usize, value: f64) -> Result<(), BandError> {
     } else {
         Ok(())
     }
+}
+
+/// The narrowest band factored by panels (`factor_blocked`; narrower bands by the column
+/// kernels). `band_profile 200 400 KD` (n = 1200), column kernels / panels of 16:
+/// kd 24 98 / 91 us, kd 40 182 / 159 us, kd 68 374 / 315 us, kd 96 649 / 474 us,
+/// kd 139 1120 / 782 us; `band_profile 1000 5 KD` (n = 6000): kd 300 24.2 / 14.3 ms,
+/// kd 600 92.3 / 38.8 ms (2026-12-24).
+pub const BLOCKED_MIN_KD: usize = 32;
+
+/// Columns per panel of [`factor_blocked`]: 8, 12 and 16 measured alike at kd 40-139, 32
+/// and 64 slower there (the panel's own column updates grow as `kd nb^2`); at kd 600, 32
+/// is 6% faster than 16.
+const PANEL: usize = 16;
+
+/// The banded `LDL^T` by panels of [`PANEL`] columns (LAPACK `dpbtrf`'s scheme, without
+/// pivoting), for wide bands (`kd >= BLOCKED_MIN_KD`, the strip's). Per panel `[j0, j1)`:
+/// 1. its columns are factored one at a time as in [`factor_column`], each updating only the
+///    panel's later columns (`O(kd nb^2 / 2)` multiply-adds);
+/// 2. the trailing block `A22` (rows and columns `j1 .. j1 + mt`, `mt = min(kd, n - j1)`, the
+///    entries the panel reaches) receives all the panel's updates at once,
+///    `A22 -= C21 L21^T` on its lower triangle, `C21` the panel's columns before their
+///    division (`C = L D`) and `L21` the multipliers, both `mt x nb` with zeros outside the
+///    band: one matrix product by faer (`O(kd^2 nb / 2)`, at its kernel's speed).
+///
+/// In the band's storage, entry `(i, j)` is at `i + j kd`, so `A22` is a dense `mt x mt`
+/// view with column stride `kd` whose lower triangle lies inside the band (its strict upper
+/// triangle aliases other entries and is neither read nor written: faer's
+/// `BlockStructure::TriangularLower`). The same algorithm as the column kernels, the sums in
+/// another order: the factor differs by rounding only (tested against them), the inertia is
+/// the same away from exactly singular minors. Cost `n kd^2 / 2` multiply-adds; `3 kd nb`
+/// numbers of scratch.
+#[inline(always)]
+fn factor_blocked<M: Madd>(
+    l: &mut [f64],
+    colmax: &[f64],
+    kd: usize,
+    n: usize,
+    max_ratio: &mut f64,
+) -> Result<(), BandError> {
+    use faer::linalg::matmul::triangular::{matmul, BlockStructure};
+    use faer::{Accum, MatMut, MatRef, Par};
+    let w = kd + 1;
+    let mut v = vec![0.0f64; kd * PANEL];
+    let mut lt = vec![0.0f64; kd * PANEL];
+    let mut ct = vec![0.0f64; kd * PANEL];
+    let mut j0 = 0;
+    while j0 < n {
+        let j1 = (j0 + PANEL).min(n);
+        let b = j1 - j0;
+        // Panel columns one at a time: rows of column c are c+1 ..= c+m; the updates reach
+        // the panel's columns c+1 .. j1 only.
+        for (q, cmax) in colmax[j0..j1].iter().enumerate() {
+            let c = j0 + q;
+            let base = c * w;
+            let dc = l[base];
+            check_pivot(c, n, dc)?;
+            let m = kd.min(n - 1 - c);
+            let vc = &mut v[q * kd..q * kd + m];
+            vc.copy_from_slice(&l[base + 1..base + 1 + m]);
+            let reach = m.min(j1 - 1 - c);
+            for d in 1..=m {
+                let lij = vc[d - 1] / dc;
+                l[base + d] = lij;
+                if d <= reach {
+                    let ibase = (c + d) * w;
+                    for (x, cr) in l[ibase..ibase + m + 1 - d].iter_mut().zip(&vc[d - 1..]) {
+                        *x = M::nmadd(*x, *cr, lij);
+                    }
+                }
+            }
+            *max_ratio = max_ratio.max(cmax / dc.abs());
+        }
+        let mt = kd.min(n - j1);
+        if mt > 0 {
+            // C21 and L21: row r is global row j1 + r, at offset j1 + r - c in column c.
+            for q in 0..b {
+                let c = j0 + q;
+                let (lq, cq) = (&mut lt[q * mt..(q + 1) * mt], &mut ct[q * mt..(q + 1) * mt]);
+                for (r, (lv, cv)) in lq.iter_mut().zip(cq.iter_mut()).enumerate() {
+                    let off = j1 + r - c;
+                    (*lv, *cv) = if off <= kd {
+                        (l[c * w + off], v[q * kd + off - 1])
+                    } else {
+                        (0.0, 0.0)
+                    };
+                }
+            }
+            let dst = MatMut::from_column_major_slice_with_stride_mut(&mut l[j1 * w..], mt, mt, kd);
+            let c21 = MatRef::from_column_major_slice(&ct[..mt * b], mt, b);
+            let l21 = MatRef::from_column_major_slice(&lt[..mt * b], mt, b);
+            matmul(
+                dst,
+                BlockStructure::TriangularLower,
+                Accum::Add,
+                c21,
+                BlockStructure::Rectangular,
+                l21.transpose(),
+                BlockStructure::Rectangular,
+                -1.0,
+                Par::Seq,
+            );
+        }
+        j0 = j1;
+    }
+    Ok(())
 }
 
 /// One column `j` of the factorisation (any bandwidth; also the last columns of the fixed
@@ -1095,9 +1211,10 @@ mod tests {
     #[test]
     fn portable_factor_matches_reference_bit_for_bit() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-        // kd 13, 40, 70 (generic kernels, two columns at a time then one: the strip's bands
-        // are wider still); n = 2 kd + 3 and 2 kd + 4 end the pairs on either parity.
-        for kd in [0usize, 1, 3, 5, 7, 8, 11, 13, 14, 40, 70] {
+        // kd 13, 20, 31 (generic column kernels, two columns at a time then one; wider bands
+        // go to the panel kernel, `panel_factor_matches_column_loop`); n = 2 kd + 3 and
+        // 2 kd + 4 end the pairs on either parity.
+        for kd in [0usize, 1, 3, 5, 7, 8, 11, 13, 14, 20, BLOCKED_MIN_KD - 1] {
             for n in [
                 1usize,
                 2,
@@ -1193,6 +1310,53 @@ mod tests {
         assert!(tiny_checked >= 100, "only {tiny_checked} tiny-pivot checks");
     }
 
+    /// The panel kernel of wide bands (`factor_blocked`, `kd >= BLOCKED_MIN_KD`) against the
+    /// column loop (`reference_ldlt`): the same algorithm with the panel's updates of the
+    /// trailing block summed by faer's matrix product, so the factor differs by rounding only:
+    /// `|F - F_ref| <= 1e-13 g^2 max(1, |F_ref|)` as in `factor_matches_dense_reference_ldlt`
+    /// (the reference is exact to the same bound), the same pivot growth to 1e-12 and the same
+    /// inertia. SPD and shifted diagonally dominant indefinite matrices (random indefinite ones of this
+    /// width are so ill-conditioned that two orders of summation differ by more than the
+    /// bound: measured 1e-10 at kd 96, n 197, for the column kernels too); sizes ending a
+    /// panel of 32 before, at and after the band's end.
+    #[test]
+    fn panel_factor_matches_column_loop() {
+        let mut rng = Rng(0x7a11_2026_1224_0bad);
+        for kd in [BLOCKED_MIN_KD, 139, 200] {
+            for n in [kd + 1, kd + 2, kd + 31, kd + 32, kd + 33, 2 * kd + 5, 600] {
+                for shift in [0.5, -0.33 * kd as f64] {
+                    let k = random_band(n, kd, true, shift, &mut rng);
+                    let (l_ref, g_ref) = reference_ldlt(&k);
+                    let w = kd + 1;
+                    let neg = (0..n).filter(|j| l_ref[j * w] < 0.0).count();
+                    if shift < 0.0 {
+                        assert!(neg > 0, "an indefinite case, kd {kd} n {n}");
+                    }
+                    for (name, f) in [
+                        ("dispatched", k.ldlt()),
+                        ("portable", k.ldlt_with::<Separate>(None)),
+                    ] {
+                        let f = f.unwrap_or_else(|e| panic!("{name} kd {kd} n {n}: {e}"));
+                        let g = f.pivot_growth().max(1.0);
+                        let tol = 1e-13 * g * g;
+                        for (i, (v, r)) in f.l.iter().zip(&l_ref).enumerate() {
+                            assert!(
+                                (v - r).abs() <= tol * r.abs().max(1.0),
+                                "{name} entry {i} {v:e} vs {r:e} kd {kd} n {n} shift {shift}"
+                            );
+                        }
+                        assert!(
+                            (f.pivot_growth() / g_ref - 1.0).abs() <= tol,
+                            "{name} growth {:e} vs {g_ref:e} kd {kd} n {n} shift {shift}",
+                            f.pivot_growth()
+                        );
+                        assert_eq!(f.inertia(), (neg, 0, n - neg), "{name} kd {kd} n {n}");
+                    }
+                }
+            }
+        }
+    }
+
     /// The inertia of matrices with a tiny pivot against faer's dense eigenvalues (Sylvester:
     /// the pivot signs count the negative eigenvalues however unstable the factorisation is,
     /// as long as no computed pivot changes sign), both kernel flavours.
@@ -1200,7 +1364,8 @@ mod tests {
     fn tiny_pivot_inertia_matches_eigenvalues() {
         let mut rng = Rng(0x0bad_cafe_1234_5678);
         let mut checked = 0;
-        for kd in [5usize, 7, 8, 11, 14, 30] {
+        // (kd 96 and 139: the panel kernel, the tiny pivot in its second panel.)
+        for kd in [5usize, 7, 8, 11, 14, 30, BLOCKED_MIN_KD, 139] {
             for n in [kd + 3, 60] {
                 for delta in [1e-7, -1e-7, 1e-10, -1e-10] {
                     let p = n / 3;
