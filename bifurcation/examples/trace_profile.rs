@@ -13,6 +13,9 @@
 //! `cargo run --release -p softbeam-bifurcation --example trace_profile [-- ELEMENTS [strip NY [POINTS]]]`
 //! Profile: `valgrind --tool=callgrind target/release/examples/trace_profile`.
 //! `LAG=x` in the environment sets `ContinuationOptions::lagged_tangent_step` (default `1e-7`);
+//! `TARGET=k` sets `ContinuationOptions::target_iterations` (default 5; 2026-12-24 at 5000
+//! elements: 5 -> 2.10, 4 -> 2.22, 3 -> 2.59 Newton iterations per point, as shorter steps
+//! start nearer the round-off floor of the residual);
 //! `SPECIALS=1` prints the special points of the branch after the summary line, and the Newton
 //! iterations per point on the points of the step control and on the special points apart.
 
@@ -66,6 +69,10 @@ fn main() {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(ContinuationOptions::default().lagged_tangent_step),
+        target_iterations: std::env::var("TARGET")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(ContinuationOptions::default().target_iterations),
         ..Default::default()
     };
     let t0 = Instant::now();
