@@ -26,10 +26,16 @@ pub const MUL_VEC_MIN_KD: usize = 12;
 /// A symmetric matrix stored by its lower band: entry `(i, j)` with `j <= i <= j + kd`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMatrix {
+    /// Size of the banded part (the matrix is `n + p` square).
     n: usize,
     kd: usize,
     /// Column-major lower band: `data[j * (kd + 1) + (i - j)]`.
     data: Vec<f64>,
+    /// Border rows: the last `p` rows `n + r` are dense (a bordered band, [`Self::zeros_bordered`]).
+    p: usize,
+    /// Row `n + r` of the border, entries `(n + r, j)` for `j <= n + r`, at
+    /// `border[r * (n + p) + j]` (the rest of the row unused, zero).
+    border: Vec<f64>,
 }
 
 /// Failure of the banded factorisation.
@@ -50,17 +56,42 @@ pub enum BandError {
 impl BandMatrix {
     /// An `n x n` zero matrix with `kd` sub-diagonals.
     pub fn zeros(n: usize, kd: usize) -> Self {
-        let kd = kd.min(n.saturating_sub(1));
+        Self::zeros_bordered(n, kd, 0)
+    }
+
+    /// An `n x n` zero matrix whose first `n - p` rows and columns form a band of `kd`
+    /// sub-diagonals and whose last `p` rows (and columns) are dense: a bordered band, for
+    /// the few unknowns that couple to many (a rigid plate's displacement shared by a whole
+    /// face). Storage `(n - p)(kd + 1) + p n` numbers; its factorisation
+    /// ([`Self::ldlt`]) factors the band and the `p x p` Schur complement of the border.
+    /// `p <= n`.
+    pub fn zeros_bordered(n: usize, kd: usize, p: usize) -> Self {
+        let p = p.min(n);
+        let m = n - p;
+        let kd = kd.min(m.saturating_sub(1));
         Self {
-            n,
+            n: m,
             kd,
-            data: vec![0.0; n * (kd + 1)],
+            data: vec![0.0; m * (kd + 1)],
+            p,
+            border: vec![0.0; p * n],
         }
     }
 
     /// Matrix size.
     pub fn n(&self) -> usize {
-        self.n
+        self.n + self.p
+    }
+
+    /// Number of dense border rows (0 for a plain band).
+    pub fn border(&self) -> usize {
+        self.p
+    }
+
+    /// The border entry `(i, j)`, `i >= n_band` (the lower triangle: `j <= i`).
+    #[inline]
+    fn border_idx(&self, i: usize, j: usize) -> usize {
+        (i - self.n) * (self.n + self.p) + j
     }
 
     /// Number of sub-diagonals.
@@ -75,20 +106,30 @@ impl BandMatrix {
         j * (self.kd + 1) + (i - j)
     }
 
-    /// Entry `(i, j)` (zero outside the band).
+    /// Entry `(i, j)` (zero outside the band and border).
     pub fn get(&self, i: usize, j: usize) -> f64 {
-        if i.abs_diff(j) > self.kd {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        if i >= self.n {
+            self.border[self.border_idx(i, j)]
+        } else if i - j > self.kd {
             0.0
         } else {
             self.data[self.idx(i, j)]
         }
     }
 
-    /// Adds `v` to entry `(i, j)` (and so to `(j, i)`). Panics (debug) outside the band.
+    /// Adds `v` to entry `(i, j)` (and so to `(j, i)`). Panics (debug) outside the band and
+    /// border.
     #[inline]
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
-        let k = self.idx(i, j);
-        self.data[k] += v;
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        if i >= self.n {
+            let k = self.border_idx(i, j);
+            self.border[k] += v;
+        } else {
+            let k = self.idx(i, j);
+            self.data[k] += v;
+        }
     }
 
     /// Column `j` of the stored lower band: entry `d` is `(j + d, j)`, `d = 0..=kd` (entries
@@ -111,16 +152,33 @@ impl BandMatrix {
     /// `c (A - B)` entry by entry (`A = self`), or `None` unless `A` and `B` have the same size
     /// and band. Cost `n (kd + 1)`.
     pub fn scaled_difference(&self, b: &BandMatrix, c: f64) -> Option<BandMatrix> {
-        (self.n == b.n && self.kd == b.kd).then(|| BandMatrix {
+        let diff = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(x, y)| c * (x - y)).collect();
+        (self.n == b.n && self.kd == b.kd && self.p == b.p).then(|| BandMatrix {
             n: self.n,
             kd: self.kd,
-            data: self
-                .data
-                .iter()
-                .zip(&b.data)
-                .map(|(x, y)| c * (x - y))
-                .collect(),
+            data: diff(&self.data, &b.data),
+            p: self.p,
+            border: diff(&self.border, &b.border),
         })
+    }
+
+    /// `y += K x` for the border's entries (rows `n..n+p` and, by symmetry, their columns);
+    /// with `abs`, `|K| |x|`.
+    fn border_mul_add(&self, x: &[f64], y: &mut [f64], abs: bool) {
+        let m = self.n;
+        let f = |v: f64| if abs { v.abs() } else { v };
+        for r in 0..self.p {
+            let i = m + r;
+            let row = &self.border[r * (m + self.p)..r * (m + self.p) + i + 1];
+            let mut acc = 0.0;
+            for (j, &a) in row.iter().enumerate() {
+                acc += f(a) * f(x[j]);
+                if j < i {
+                    y[j] += f(a) * f(x[i]);
+                }
+            }
+            y[i] += acc;
+        }
     }
 
     /// `y = K x`, column by column: column `j` adds `K_ij x_j` to `y_i` for `i > j` and then
@@ -130,9 +188,16 @@ impl BandMatrix {
     /// additions, bound by their latency (bands of at least [`MUL_VEC_MIN_KD`]). Cost
     /// `2 n (2 kd + 1)` flops.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = self.band_mul_vec(x);
+        self.border_mul_add(x, &mut y, false);
+        y
+    }
+
+    /// [`Self::mul_vec`] of the band part (`y` has the full length, its border rows zero).
+    fn band_mul_vec(&self, x: &[f64]) -> Vec<f64> {
         const R: usize = MUL_VEC_ROWS;
         let (n, kd, w) = (self.n, self.kd, self.kd + 1);
-        let mut y = vec![0.0; n];
+        let mut y = vec![0.0; n + self.p];
         let mut j = 0;
         // Groups whose rows' bands end inside the matrix.
         while kd >= MUL_VEC_MIN_KD && j + R - 1 + kd < n {
@@ -175,7 +240,7 @@ impl BandMatrix {
     /// `y = |K| |x|` (entrywise absolute values): the size of the terms that make up `K x`,
     /// hence the round-off floor `~ eps |K| |x|` of a residual assembled from them.
     pub fn abs_mul_vec(&self, x: &[f64]) -> Vec<f64> {
-        let mut y = vec![0.0; self.n];
+        let mut y = vec![0.0; self.n + self.p];
         for j in 0..self.n {
             let base = j * (self.kd + 1);
             y[j] += self.data[base].abs() * x[j].abs();
@@ -185,6 +250,7 @@ impl BandMatrix {
                 y[j] += a * x[j + d].abs();
             }
         }
+        self.border_mul_add(x, &mut y, true);
         y
     }
 
@@ -192,8 +258,8 @@ impl BandMatrix {
     /// [`Self::mul_vec`] and [`Self::abs_mul_vec`] (the same operations in the same order):
     /// the two products of a backward-error check. Cost `4 n (kd + 1)` multiply-adds.
     pub fn mul_vec_and_abs(&self, x: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let mut y = vec![0.0; self.n];
-        let mut z = vec![0.0; self.n];
+        let mut y = vec![0.0; self.n + self.p];
+        let mut z = vec![0.0; self.n + self.p];
         for j in 0..self.n {
             let base = j * (self.kd + 1);
             let (xj, axj) = (x[j], x[j].abs());
@@ -208,27 +274,41 @@ impl BandMatrix {
                 z[j] += aa * x[j + d].abs();
             }
         }
+        self.border_mul_add(x, &mut y, false);
+        self.border_mul_add(x, &mut z, true);
         (y, z)
     }
 
     /// Largest absolute entry (NaN if an entry is NaN), as [`crate::newton::norm_inf`].
     pub fn max_abs(&self) -> f64 {
-        crate::newton::max_abs(&self.data)
+        crate::newton::max_abs(&self.data).max(crate::newton::max_abs(&self.border))
     }
 
     /// The diagonal.
     pub fn diagonal(&self) -> Vec<f64> {
-        (0..self.n).map(|j| self.data[j * (self.kd + 1)]).collect()
+        (0..self.n + self.p).map(|j| self.get(j, j)).collect()
     }
 
     /// Dense copy (row-major `Vec<Vec<f64>>` is avoided: returns a faer matrix).
     pub fn to_dense(&self) -> faer::Mat<f64> {
-        faer::Mat::from_fn(self.n, self.n, |i, j| self.get(i, j))
+        let n = self.n + self.p;
+        faer::Mat::from_fn(n, n, |i, j| self.get(i, j))
     }
 
-    /// The nonzero pattern as triplets of the full (both triangles) matrix.
+    /// The nonzero pattern as triplets of the full (both triangles) matrix (the border's
+    /// entries all, zero or not).
     pub fn triplets(&self) -> Vec<faer::sparse::Triplet<usize, usize, f64>> {
-        let mut t = Vec::with_capacity(self.n * (2 * self.kd + 1));
+        let mut t = Vec::with_capacity(self.n * (2 * self.kd + 1) + 2 * self.border.len());
+        for r in 0..self.p {
+            let i = self.n + r;
+            for j in 0..=i {
+                let v = self.border[self.border_idx(i, j)];
+                t.push(faer::sparse::Triplet::new(i, j, v));
+                if j < i {
+                    t.push(faer::sparse::Triplet::new(j, i, v));
+                }
+            }
+        }
         for j in 0..self.n {
             for d in 0..=self.kd.min(self.n - 1 - j) {
                 let v = self.data[j * (self.kd + 1) + d];
@@ -253,15 +333,21 @@ impl BandMatrix {
     ///
     /// Kernels: the half-bandwidths of the beam elements (5, 7, 8, 11, 14) run a kernel with
     /// `kd` fixed at compile time that keeps the next pivot column in registers (the chain
-    /// never goes through memory); other `kd` (the strip) run the generic column loop, two
-    /// columns at a time where both have a whole band below them (`factor_two_columns`:
-    /// each trailing entry is loaded and stored once per two pivots; measured with
-    /// `band_profile 200 400 KD`, n = 1200: kd 40 197 -> 183 us, kd 139 1385 -> 1152 us). On
+    /// never goes through memory); other `kd < BLOCKED_MIN_KD` run the generic column loop,
+    /// two columns at a time where both have a whole band below them (`factor_two_columns`:
+    /// each trailing entry is loaded and stored once per two pivots), and wider bands (the
+    /// strip's) go by panels whose trailing update is one faer matrix product
+    /// (`factor_blocked`, [`BLOCKED_MIN_KD`]). On
     /// x86-64 CPUs with AVX2 and FMA (detected at run time, `pulp::x86::V3`) the kernels are
     /// compiled for that instruction set and every `K_ik -= K_ij L_kj` is one fused
     /// multiply-add (one rounding); elsewhere it is a multiply and a subtraction, and the
     /// factor is bit-for-bit the one of the plain column loop. Both orders apply the updates
     /// of each entry in increasing `j`; the two factors differ by round-off.
+    ///
+    /// A bordered band ([`Self::zeros_bordered`], `K = [A B; B^T C]`) factors its band `A`
+    /// so, then `Z = A^-1 B` and the `LDL^T` of the Schur complement `S = C - B^T Z`; its
+    /// pivots are `A`'s then `S`'s, and by Haynsworth's inertia additivity their signs count
+    /// `K`'s eigenvalues. A solve adds `O(p n)` to the band's.
     pub fn ldlt(&self) -> Result<BandLdlt, BandError> {
         self.ldlt_reusing(None)
     }
@@ -271,7 +357,78 @@ impl BandMatrix {
     /// overwritten, it grows if short): the same factor bit for bit, without allocating the
     /// `n (kd + 1)` numbers (and, for large `n`, without the page faults of fresh memory).
     pub fn ldlt_reusing(&self, storage: Option<Vec<f64>>) -> Result<BandLdlt, BandError> {
-        dispatch(LdltOp(self, storage))
+        let mut f = dispatch(LdltOp(self, storage))?;
+        if self.p > 0 {
+            let b = self.border_factor(&f)?;
+            f.pivot_growth = f.pivot_growth.max(b.growth);
+            f.border = Some(Box::new(b));
+        }
+        Ok(f)
+    }
+
+    /// [`Self::ldlt_reusing`] with the portable kernels (tests).
+    #[cfg(test)]
+    fn ldlt_with_border<M: Madd>(&self) -> BandLdlt {
+        let mut f = self.ldlt_with::<M>(None).expect("factorable");
+        if self.p > 0 {
+            let b = self.border_factor(&f).expect("factorable border");
+            f.pivot_growth = f.pivot_growth.max(b.growth);
+            f.border = Some(Box::new(b));
+        }
+        f
+    }
+
+    /// The border's part of the factorisation of `K = [A B; B^T C]` (`A` the band, `f` its
+    /// factor): `Z = A^-1 B` (`p` banded solves) and the `LDL^T` of the Schur complement
+    /// `S = C - B^T Z` (`p x p`, no pivoting). By Haynsworth's inertia additivity,
+    /// `In(K) = In(A) + In(S)`. Cost `p` solves, `p^2 (n - p)` multiply-adds, `O(p^3)`.
+    fn border_factor(&self, f: &BandLdlt) -> Result<BorderFactor, BandError> {
+        let (m, p) = (self.n, self.p);
+        let nt = m + p;
+        let b: Vec<f64> = (0..p)
+            .flat_map(|r| self.border[r * nt..r * nt + m].iter().copied())
+            .collect();
+        let mut z = b.clone();
+        for zr in z.chunks_exact_mut(m.max(1)).take(p) {
+            f.band_solve_in_place(&mut zr[..m]);
+        }
+        let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+        // S (lower triangle, row-major p x p), then its LDL^T in place (unit L below, D on
+        // the diagonal).
+        let mut sl = vec![0.0; p * p];
+        for r in 0..p {
+            for c in 0..=r {
+                sl[r * p + c] = self.border[r * nt + m + c]
+                    - dot(&b[r * m..(r + 1) * m], &z[c * m..(c + 1) * m]);
+            }
+        }
+        let smax: Vec<f64> = (0..p)
+            .map(|j| (0..p).fold(0.0f64, |a, i| a.max(sl[i.max(j) * p + i.min(j)].abs())))
+            .collect();
+        let mut growth = 0.0f64;
+        for j in 0..p {
+            let mut d = sl[j * p + j];
+            for k in 0..j {
+                d -= sl[j * p + k] * sl[j * p + k] * sl[k * p + k];
+            }
+            check_pivot(m + j, nt, d)?;
+            sl[j * p + j] = d;
+            for i in j + 1..p {
+                let mut v = sl[i * p + j];
+                for k in 0..j {
+                    v -= sl[i * p + k] * sl[j * p + k] * sl[k * p + k];
+                }
+                sl[i * p + j] = v / d;
+            }
+            growth = growth.max(smax[j] / d.abs());
+        }
+        Ok(BorderFactor {
+            p,
+            b,
+            z,
+            sl,
+            growth,
+        })
     }
 
     /// An `n x n` zero matrix with `kd` sub-diagonals in `spare`'s storage when `spare` has
@@ -279,7 +436,7 @@ impl BandMatrix {
     pub fn zeros_reusing(n: usize, kd: usize, spare: Option<BandMatrix>) -> Self {
         let kd_eff = kd.min(n.saturating_sub(1));
         match spare {
-            Some(mut m) if m.n == n && m.kd == kd_eff => {
+            Some(mut m) if m.n == n && m.kd == kd_eff && m.p == 0 => {
                 m.data.fill(0.0);
                 m
             }
@@ -329,6 +486,7 @@ impl BandMatrix {
                 kd,
                 l,
                 pivot_growth: max_ratio,
+                border: None,
             });
         }
         let mut j = done;
@@ -344,6 +502,7 @@ impl BandMatrix {
             kd,
             l,
             pivot_growth: max_ratio,
+            border: None,
         })
     }
 
@@ -819,17 +978,78 @@ fn raise_maxima<const KD: usize>(src: &[f64], m: &mut [f64], k: usize) {
 /// The factors of [`BandMatrix::ldlt`].
 #[derive(Debug, Clone)]
 pub struct BandLdlt {
+    /// Size of the band part.
     n: usize,
     kd: usize,
     /// Unit lower factor below the diagonal, `D` on the diagonal (same layout as the matrix).
     l: Vec<f64>,
     pivot_growth: f64,
+    /// The border's factors (a bordered band, [`BandMatrix::zeros_bordered`]).
+    border: Option<Box<BorderFactor>>,
+}
+
+/// The border's part of a bordered band's factorisation ([`BandMatrix::border_factor`]).
+#[derive(Debug, Clone)]
+struct BorderFactor {
+    p: usize,
+    /// `B` (the border rows' band columns), column `r` at `[r n .. (r + 1) n]`.
+    b: Vec<f64>,
+    /// `Z = A^-1 B`, the same layout.
+    z: Vec<f64>,
+    /// `LDL^T` of the Schur complement, row-major `p x p`: unit `L` below, `D` on the
+    /// diagonal.
+    sl: Vec<f64>,
+    growth: f64,
+}
+
+impl BorderFactor {
+    /// The border's correction of a solve: `x[..n]` holds `A^-1 b_1` on entry, `x[n..]`
+    /// `b_2`; on exit `x = K^-1 b` (`x_2 = S^-1 (b_2 - B^T A^-1 b_1)`,
+    /// `x_1 = A^-1 b_1 - Z x_2`).
+    fn correct(&self, x: &mut [f64]) {
+        let p = self.p;
+        let m = x.len() - p;
+        let (x1, x2) = x.split_at_mut(m);
+        for (r, t) in x2.iter_mut().enumerate() {
+            *t -= self.b[r * m..(r + 1) * m]
+                .iter()
+                .zip(x1.iter())
+                .map(|(a, v)| a * v)
+                .sum::<f64>();
+        }
+        let sl = &self.sl;
+        for i in 0..p {
+            for k in 0..i {
+                x2[i] -= sl[i * p + k] * x2[k];
+            }
+        }
+        for i in 0..p {
+            x2[i] /= sl[i * p + i];
+        }
+        for i in (0..p).rev() {
+            for k in i + 1..p {
+                x2[i] -= sl[k * p + i] * x2[k];
+            }
+        }
+        for (r, &y) in x2.iter().enumerate() {
+            for (v, zr) in x1.iter_mut().zip(&self.z[r * m..(r + 1) * m]) {
+                *v -= zr * y;
+            }
+        }
+    }
 }
 
 impl BandLdlt {
     /// Matrix size.
     pub fn n(&self) -> usize {
-        self.n
+        self.n + self.border.as_ref().map_or(0, |b| b.p)
+    }
+
+    /// The border's pivots (the Schur complement's `D`; empty for a plain band).
+    fn border_pivots(&self) -> Vec<f64> {
+        self.border.as_ref().map_or(Vec::new(), |b| {
+            (0..b.p).map(|j| b.sl[j * b.p + j]).collect()
+        })
     }
 
     /// The factor's storage, for [`BandMatrix::ldlt_reusing`].
@@ -839,7 +1059,9 @@ impl BandLdlt {
 
     /// The pivots `D`.
     pub fn pivots(&self) -> Vec<f64> {
-        (0..self.n).map(|j| self.l[j * (self.kd + 1)]).collect()
+        let mut d: Vec<f64> = (0..self.n).map(|j| self.l[j * (self.kd + 1)]).collect();
+        d.extend(self.border_pivots());
+        d
     }
 
     /// Inertia `(negative, zero, positive)` pivot counts: by Sylvester's law, the numbers of
@@ -847,15 +1069,15 @@ impl BandLdlt {
     pub fn inertia(&self) -> (usize, usize, usize) {
         let mut neg = 0;
         let mut zero = 0;
-        for j in 0..self.n {
-            let d = self.l[j * (self.kd + 1)];
+        let border = self.border_pivots();
+        for d in (0..self.n).map(|j| self.l[j * (self.kd + 1)]).chain(border) {
             if d < 0.0 {
                 neg += 1;
             } else if d == 0.0 {
                 zero += 1;
             }
         }
-        (neg, zero, self.n - neg - zero)
+        (neg, zero, self.n() - neg - zero)
     }
 
     /// Largest ratio `max|K_ij| (column j) / |D_j|`: ~1 for well-conditioned definite matrices;
@@ -876,6 +1098,15 @@ impl BandLdlt {
     /// [`BandMatrix::ldlt`]). To solve two right-hand sides with one factor use
     /// [`Self::solve2_in_place`]: the two chains interleave, for about the time of one.
     pub fn solve_in_place(&self, x: &mut [f64]) {
+        assert_eq!(x.len(), self.n(), "right-hand side length");
+        self.band_solve_in_place(&mut x[..self.n]);
+        if let Some(b) = &self.border {
+            b.correct(x);
+        }
+    }
+
+    /// The band part's solve (`x` of the band's length).
+    fn band_solve_in_place(&self, x: &mut [f64]) {
         assert_eq!(x.len(), self.n, "right-hand side length");
         let (xs, _) = x.as_chunks_mut::<1>();
         dispatch(SolveOp { f: self, x: xs });
@@ -887,9 +1118,14 @@ impl BandLdlt {
     /// vector instruction and the two dependency chains overlap. Cost `2 n kd` multiply-adds
     /// per right-hand side, `2 n` scalar copies in and out.
     pub fn solve2_in_place(&self, a: &mut [f64], b: &mut [f64]) {
-        assert_eq!(a.len(), self.n, "right-hand side length");
-        assert_eq!(b.len(), self.n, "right-hand side length");
-        let mut pairs: Vec<[f64; 2]> = a.iter().zip(b.iter()).map(|(p, q)| [*p, *q]).collect();
+        assert_eq!(a.len(), self.n(), "right-hand side length");
+        assert_eq!(b.len(), self.n(), "right-hand side length");
+        let m = self.n;
+        let mut pairs: Vec<[f64; 2]> = a[..m]
+            .iter()
+            .zip(b[..m].iter())
+            .map(|(p, q)| [*p, *q])
+            .collect();
         dispatch(SolveOp {
             f: self,
             x: &mut pairs,
@@ -897,6 +1133,10 @@ impl BandLdlt {
         for ((p, q), v) in a.iter_mut().zip(b.iter_mut()).zip(&pairs) {
             *p = v[0];
             *q = v[1];
+        }
+        if let Some(f) = &self.border {
+            f.correct(a);
+            f.correct(b);
         }
     }
 
@@ -1355,6 +1595,81 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A random bordered band (`p` dense last rows, [`BandMatrix::zeros_bordered`]): its
+    /// products, dense copy and triplets against the dense matrix, its solves against faer's
+    /// dense LU (relative residual 1e-12: random matrices of condition `<~ 1e3`), its inertia
+    /// against faer's dense eigenvalues (Haynsworth: band plus Schur complement), SPD and
+    /// indefinite, band widths of the column and the panel kernels.
+    #[test]
+    fn bordered_band_matches_dense() {
+        let mut rng = Rng(0xb0de_2026_1224_0001);
+        let mut indefinite = 0;
+        for kd in [3usize, 8, 20, BLOCKED_MIN_KD + 5] {
+            for (n, p) in [(1usize, 1usize), (5, 2), (40, 1), (80, 2), (150, 3)] {
+                for shift in [0.5, -0.4 * kd as f64] {
+                    let m = n.saturating_sub(p);
+                    let mut k = BandMatrix::zeros_bordered(n, kd, p);
+                    let base = random_band(m.max(1), kd, true, shift, &mut rng);
+                    for j in 0..m {
+                        for i in j..=(j + base.kd()).min(m - 1) {
+                            k.add(i, j, base.get(i, j));
+                        }
+                    }
+                    for i in m..n {
+                        for j in 0..=i {
+                            let v = if i == j { 4.0 + kd as f64 } else { rng.next() };
+                            k.add(j, i, v);
+                        }
+                    }
+                    let dense = k.to_dense();
+                    let x: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).sin() + 0.1).collect();
+                    let y = k.mul_vec(&x);
+                    let (y2, z2) = k.mul_vec_and_abs(&x);
+                    let z = k.abs_mul_vec(&x);
+                    for i in 0..n {
+                        let (mut yi, mut zi) = (0.0, 0.0);
+                        for j in 0..n {
+                            yi += dense[(i, j)] * x[j];
+                            zi += dense[(i, j)].abs() * x[j].abs();
+                        }
+                        assert!((y[i] - yi).abs() <= 1e-12 * zi, "K x row {i}");
+                        assert!((z[i] - zi).abs() <= 1e-12 * zi, "|K||x| row {i}");
+                        assert_eq!((y2[i], z2[i]), (y[i], z[i]));
+                    }
+                    let mut tri = faer::Mat::<f64>::zeros(n, n);
+                    for t in k.triplets() {
+                        tri[(t.row, t.col)] += t.val;
+                    }
+                    assert_eq!(tri, dense, "triplets");
+                    let evals = dense.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
+                    let amax = evals.iter().fold(0.0f64, |a, e| a.max(e.abs()));
+                    if evals.iter().any(|e| e.abs() < 1e-6 * amax) {
+                        continue;
+                    }
+                    let neg = evals.iter().filter(|&&e| e < 0.0).count();
+                    indefinite += usize::from(neg > 0);
+                    for f in [k.ldlt().unwrap(), k.ldlt_with_border::<Separate>()] {
+                        assert_eq!(f.n(), n);
+                        assert_eq!(f.inertia(), (neg, 0, n - neg), "kd {kd} n {n} p {p}");
+                        assert_eq!(f.pivots().len(), n);
+                        let b: Vec<f64> = (0..n).map(|i| (1.7 * i as f64).cos()).collect();
+                        let sol = f.solve(&b);
+                        let r = k.mul_vec(&sol);
+                        let scale = k.abs_mul_vec(&sol).iter().fold(0.0f64, |a, v| a.max(*v));
+                        for (ri, bi) in r.iter().zip(&b) {
+                            assert!((ri - bi).abs() <= 1e-12 * scale.max(1.0), "residual");
+                        }
+                        let (mut a2, mut b2) = (b.clone(), x.clone());
+                        f.solve2_in_place(&mut a2, &mut b2);
+                        assert_eq!(a2, sol, "solve2 = solve");
+                        assert_eq!(b2, f.solve(&x), "solve2 = solve");
+                    }
+                }
+            }
+        }
+        assert!(indefinite >= 10, "only {indefinite} indefinite cases");
     }
 
     /// The inertia of matrices with a tiny pivot against faer's dense eigenvalues (Sylvester:
