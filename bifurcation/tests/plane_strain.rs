@@ -168,12 +168,12 @@ fn pencil_index(d: &Discretisation, p: f64) -> usize {
     let kp = k(&u1.iter().map(|v| h * v).collect::<Vec<_>>(), h);
     let km = k(&u1.iter().map(|v| -h * v).collect::<Vec<_>>(), -h);
     let mut m = k0.clone();
+    // Every stored entry: the band and (numbered by rows, `nx < ny`) the dense border rows.
+    let (kd, first_border) = (m.kd(), n - m.border());
     for j in 0..n {
-        let col = m.band_column_mut(j);
-        for (r, c) in col.iter_mut().enumerate() {
-            let i = j + r;
-            if i < n {
-                *c += p * (kp.get(i, j) - km.get(i, j)) / (2.0 * h);
+        for i in j..n {
+            if i - j <= kd || i >= first_border {
+                m.add(i, j, p * (kp.get(i, j) - km.get(i, j)) / (2.0 * h));
             }
         }
     }

@@ -1250,9 +1250,10 @@ mod tests {
             cache: HashMap::new(),
             runs: 0,
         };
-        // 10 x 512 Q2: n kd^2 of about 1e12, beyond MAX_FACTOR_WORK (refused before allocation).
-        let Err(e) = runner.strip(10, 512, 2) else {
-            panic!("a 10 x 512 strip level was accepted");
+        // 512 x 512 Q2: n kd^2 of about 1e14 in either numbering, beyond MAX_FACTOR_WORK
+        // (refused before the band's allocation; 10 x 512 is numbered by rows and accepted).
+        let Err(e) = runner.strip(512, 512, 2) else {
+            panic!("a 512 x 512 strip level was accepted");
         };
         assert!(!e.starts_with("SOLVER"), "{e}");
         assert!(e.contains("too large for the strip's banded solver"), "{e}");

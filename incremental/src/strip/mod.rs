@@ -24,9 +24,18 @@
 //! pressures are private to the element, like the Qk pressures; `n_p` counts the pressures.
 //!
 //! # Numbering
-//! Dofs are numbered column by column along `X` (x-major, across the thickness inside a
-//! column); each element's pressure dofs come right after the displacement dofs of its
-//! last node column, and a face's plate dof (see [`FaceSupport`]) sits with its face column.
+//! Along the shorter direction of the mesh. Where `nx >= ny` dofs are numbered column by
+//! column along `X` (x-major, across the thickness inside a column); each element's pressure
+//! dofs come right after the displacement dofs of its last node column, and a face's plate
+//! dof (see [`FaceSupport`]) sits with its face column. Where `nx < ny` (short strips, meshes
+//! refined across the thickness) the same by node rows (across the axis inside a row,
+//! pressures after their element's last node row), and the plate dofs, each coupled to a
+//! whole face column, come last as the dense border of the tangent
+//! ([`crate::band::BandMatrix::zeros_bordered`]: the band and the `p x p` Schur complement
+//! are factored, their inertias add). Half-bandwidth about `15 min(nx, ny)` for Q2
+//! (8 x 32 Q2 elements: 488 by columns, 122 by rows; the critical search of
+//! `softbeam critical --model plane-strain --bc pinned --slenderness 2 --mode 2 --method
+//! discrete --elements 8 --thickness-elements 32` 6.1 s -> 1.3 s, the same load to 1e-14).
 //! The pressure dofs of an element are `(pi_0 - 1, pi_1, pi_2, ...)` with
 //! `pi = pi_0 + pi_1 xi + pi_2 eta + ...` (Legendre basis in the parent coordinates, see
 //! [`element`]), so the zero vector is the stress-free reference state (`F = I`, `pi = 1`,
@@ -34,7 +43,7 @@
 //! Every pressure dof is then eliminated after all displacement dofs it couples to, so its
 //! `LDL^T` pivot is the Schur complement `-b^T K^-1 b < 0` of a stable state and the unpivoted
 //! banded factorisation of [`crate::band`] applies. Half-bandwidth about
-//! `(k + 1) 2 (k ny + 1) + n_p ny` (Q2: about `15 ny`). The Scott-Vogelius element's 34
+//! `(k + 1) 2 (k ny + 1) + n_p ny` by columns (Q2: about `15 ny`; by rows `nx` for `ny`). The Scott-Vogelius element's 34
 //! private dofs come right after its middle node column (half-bandwidth about `43 ny`; after
 //! the last column it would be `77 ny`), so its pressures precede the displacements of its
 //! last column: the inertia does not depend on the order (Sylvester), and the tests check
@@ -444,7 +453,11 @@ pub struct StripDiscretisation {
     /// The Scott-Vogelius tables (diagonal not flipped, flipped).
     alfeld: Option<Box<[alfeld::Reference; 2]>>,
     ndof: usize,
+    /// Half-bandwidth of the band part of the tangent.
     kd: usize,
+    /// Dense border rows of the tangent (the plate dofs, numbered last, when numbered by
+    /// rows).
+    border: usize,
     np: usize,
     fixed: LoadSet,
     scaled: LoadSet,
@@ -478,7 +491,7 @@ impl StripDiscretisation {
     /// Validates the description (every field by name, its valid range), builds the mesh and
     /// dof map and assembles the load vectors.
     pub fn new(c: &StripConfig) -> Result<Self, StripError> {
-        Self::build(c, [0.0, 0.0], false)
+        Self::build(c, [0.0, 0.0], false, None)
     }
 
     /// As [`Self::new`], with the platens rotated rigidly by `angles = [alpha_0, alpha_L]`
@@ -490,10 +503,23 @@ impl StripDiscretisation {
     /// (Rivlin). Non-zero angles need `Platen` faces. The dof layout does not depend on the
     /// angles (so states carry over between angles).
     pub fn with_platen_angles(c: &StripConfig, angles: [f64; 2]) -> Result<Self, StripError> {
-        Self::build(c, angles, true)
+        Self::build(c, angles, true, None)
     }
 
-    fn build(c: &StripConfig, angles: [f64; 2], rotated: bool) -> Result<Self, StripError> {
+    /// [`Self::new`] numbered by node rows (`Some(true)`) or columns (`Some(false)`) whatever
+    /// the mesh (tests: the two numberings are one problem).
+    #[cfg(test)]
+    pub(crate) fn numbered(c: &StripConfig, by_rows: bool) -> Result<Self, StripError> {
+        Self::build(c, [0.0, 0.0], false, Some(by_rows))
+    }
+
+    /// `by_rows`: the numbering (`None`: along the shorter direction).
+    fn build(
+        c: &StripConfig,
+        angles: [f64; 2],
+        rotated: bool,
+        by_rows: Option<bool>,
+    ) -> Result<Self, StripError> {
         let s = check_range(
             "slenderness",
             c.slenderness,
@@ -614,25 +640,47 @@ impl StripDiscretisation {
         } else {
             Some(ncol - 1)
         };
+        // Numbered along the shorter direction (see the module's Numbering): node columns
+        // (across the thickness inside a column) when `nx >= ny`, else node rows (along `X`
+        // inside a row), whose plate dofs, coupled to a whole face column, are the matrix's
+        // dense border ([`BandMatrix::zeros_bordered`]).
+        let by_rows = by_rows.unwrap_or(nx < ny);
         let mut next = 0usize;
         let mut pconn = vec![0usize; npe * nx * ny];
-        for col in 0..ncol {
-            let face = if col == 0 {
-                Some((0usize, c.left))
-            } else if col == ncol - 1 {
-                Some((1usize, c.right))
-            } else {
-                None
-            };
-            // A face plate dof is numbered first in its column.
-            let plate = match face {
-                Some((f, FaceSupport::Bonded | FaceSupport::Platen)) if plate_free[f] => {
-                    next += 1;
-                    Some(next - 1)
-                }
-                _ => None,
-            };
-            for (row, &y) in ys.iter().enumerate() {
+        // Plate dofs: numbered first in their face column; by rows, placeholders
+        // `PLACEHOLDER - f` renumbered last.
+        const PLACEHOLDER: usize = usize::MAX;
+        let mut plates: [Option<usize>; 2] = [None, None];
+        let (nouter, ninner) = if by_rows { (nrow, ncol) } else { (ncol, nrow) };
+        for outer in 0..nouter {
+            for inner in 0..ninner {
+                let (col, row) = if by_rows {
+                    (inner, outer)
+                } else {
+                    (outer, inner)
+                };
+                let y = ys[row];
+                let face = if col == 0 {
+                    Some((0usize, c.left))
+                } else if col == ncol - 1 {
+                    Some((1usize, c.right))
+                } else {
+                    None
+                };
+                // A face's plate dof, at its first node.
+                let plate = match face {
+                    Some((f, FaceSupport::Bonded | FaceSupport::Platen)) if plate_free[f] => {
+                        Some(*plates[f].get_or_insert_with(|| {
+                            if by_rows {
+                                PLACEHOLDER - f
+                            } else {
+                                next += 1;
+                                next - 1
+                            }
+                        }))
+                    }
+                    _ => None,
+                };
                 let n = node(col, row);
                 let midline = 2 * row == k * ny;
                 match face {
@@ -680,21 +728,43 @@ impl StripDiscretisation {
                     }
                 }
             }
-            // Private dofs of the elements whose last node column this is (Qk); of those
-            // whose middle node column this is (Scott-Vogelius: its 34 private dofs per
-            // element would otherwise lie between the next element's first two columns,
-            // 80 ny instead of 46 ny of half-bandwidth).
+            // Private dofs of the elements whose last node line this is (Qk); of those whose
+            // middle node line this is (Scott-Vogelius: its 34 private dofs per element would
+            // otherwise lie between the next element's first two lines, 80 ny instead of 46 ny
+            // of half-bandwidth).
+            let line = outer;
             let owner = if sv {
-                (col % 2 == 1).then_some(col / 2)
+                (line % 2 == 1).then_some(line / 2)
             } else {
-                (col >= k && col % k == 0).then(|| col / k - 1)
+                (line >= k && line % k == 0).then(|| line / k - 1)
             };
-            if let Some(e) = owner {
-                for r in 0..ny {
-                    let first = (e * ny + r) * npe;
+            if let Some(o) = owner {
+                // The elements of element row (by rows) or column `o`, `e * ny + r`.
+                for t in 0..if by_rows { nx } else { ny } {
+                    let el = if by_rows { t * ny + o } else { o * ny + t };
+                    let first = el * npe;
                     for slot in pconn[first..first + npe].iter_mut() {
                         *slot = next;
                         next += 1;
+                    }
+                }
+            }
+        }
+        // By rows: the plate dofs last (the border), in face order.
+        let mut border = 0usize;
+        if by_rows {
+            let mut id = [0usize; 2];
+            for (f, pl) in plates.iter().enumerate() {
+                if pl.is_some() {
+                    id[f] = next;
+                    next += 1;
+                    border += 1;
+                }
+            }
+            for m in node_map.iter_mut().flat_map(|m| m.iter_mut()) {
+                for (g, _) in m.iter_mut() {
+                    if *g > PLACEHOLDER - 2 {
+                        *g = id[PLACEHOLDER - *g];
                     }
                 }
             }
@@ -720,8 +790,11 @@ impl StripDiscretisation {
                     .flat_map(|&n| node_map[n].iter().flatten().map(|(g, _)| *g))
                     .chain(pd.iter().cloned())
                 {
-                    lo = lo.min(g);
-                    hi = hi.max(g);
+                    // (The border's dofs are not in the band.)
+                    if g < ndof - border {
+                        lo = lo.min(g);
+                        hi = hi.max(g);
+                    }
                 }
                 kd = kd.max(hi.saturating_sub(lo));
                 elements.push(Elem {
@@ -766,6 +839,7 @@ impl StripDiscretisation {
                 .then(|| Box::new([alfeld::Reference::new(false), alfeld::Reference::new(true)])),
             ndof,
             kd,
+            border,
             np: if sv { alfeld::NP } else { npe } * nx * ny,
             fixed: LoadSet::default(),
             scaled: LoadSet::default(),
@@ -1018,7 +1092,9 @@ impl StripDiscretisation {
     /// documentation). Fails with the first Gauss point where `det F <= 0` (an inverted
     /// element), reported as [`LawLimit::InvertedElement`].
     pub fn evaluate(&self, u: &[f64], p: f64, need: Need) -> Result<Evaluation, EvalError> {
-        let mut k = need.tangent.then(|| BandMatrix::zeros(self.ndof, self.kd));
+        let mut k = need
+            .tangent
+            .then(|| BandMatrix::zeros_bordered(self.ndof, self.kd, self.border));
         let mut r = if need.residual {
             vec![0.0; self.ndof]
         } else {

@@ -1184,3 +1184,135 @@ fn a_mesh_too_large_for_the_banded_solver_is_a_typed_error_before_any_allocation
         other => panic!("{:?}", other.map(|d| d.ndof())),
     }
 }
+
+/// The two numberings (by node columns, the plate dofs in their face columns; by node rows,
+/// the plate dofs a dense border of the tangent) give one problem: at the same state
+/// (interpolated from the same fields) the same energy, the same residual and tangent
+/// eigenvalues up to the permutation (sorted, to round-off: 1e-12 of the largest), the same
+/// inertia, and Newton from the reference state lands on the same measures (1e-11, its
+/// tolerance's state error). Platen column (a loaded plate: one border row), bonded column
+/// with a moving plate, bonded cantilever under a tip traction (no border), Q2, Q3 and
+/// Scott-Vogelius; meshes longer and shorter than thick; and the row numbering has the
+/// smaller half-bandwidth where `nx < ny`.
+#[test]
+fn the_two_numberings_are_one_problem() {
+    let sv = StripElement::ScottVogelius;
+    let q = StripElement::Quadrilateral;
+    let mut bordered = 0;
+    for (s, nx, ny, order, element, case) in [
+        (2.0, 2usize, 4usize, 2usize, q, 0usize),
+        (2.0, 4, 2, 2, q, 0),
+        (1.0, 2, 4, 3, q, 0),
+        (2.0, 2, 3, 2, sv, 0),
+        (2.0, 2, 4, 2, q, 1),
+        (3.0, 2, 5, 2, q, 2),
+        (3.0, 2, 4, 2, sv, 2),
+    ] {
+        let mut c = match case {
+            0 => StripConfig::platen_column(s, nx, ny),
+            1 => {
+                let mut c = StripConfig::new(s, FaceSupport::Bonded, FaceSupport::Bonded, nx, ny);
+                c.loads.push((
+                    StripLoad::EndForce {
+                        end: End::Right,
+                        force: [-1.0, 0.0],
+                    },
+                    false,
+                ));
+                c
+            }
+            _ => {
+                let mut c = StripConfig::new(s, FaceSupport::Bonded, FaceSupport::Free, nx, ny);
+                c.loads.push((
+                    StripLoad::EndForce {
+                        end: End::Right,
+                        force: [0.0, -1.0],
+                    },
+                    false,
+                ));
+                c
+            }
+        };
+        c.order = order;
+        c.element = element;
+        let dc = StripDiscretisation::numbered(&c, false).unwrap();
+        let dr = StripDiscretisation::numbered(&c, true).unwrap();
+        let what = format!("s {s} {nx} x {ny} order {order} {element:?} case {case}");
+        assert_eq!(dc.ndof(), dr.ndof(), "{what}");
+        assert_eq!(dc.border, 0);
+        bordered += usize::from(dr.border > 0);
+        if nx < ny {
+            assert!(dr.bandwidth() < dc.bandwidth(), "{what}");
+            assert_eq!(
+                StripDiscretisation::new(&c).unwrap().bandwidth(),
+                dr.bandwidth()
+            );
+        }
+        let sorted = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let p = 0.05;
+        // A smooth state from fields (`wavy` adds a perturbation by dof index).
+        let smooth = |d: &StripDiscretisation| {
+            let s = d.slenderness();
+            d.interpolate(
+                |x, y| [0.02 * (0.3 * x * x - 0.7 * s * y * x), 0.02 * 0.5 * x * x],
+                |x, y| 1.0 + 0.03 * x - 0.04 * s * y,
+            )
+        };
+        let (uc, ur) = (smooth(&dc), smooth(&dr));
+        let (ec, er) = (
+            dc.evaluate(&uc, p, ALL).unwrap(),
+            dr.evaluate(&ur, p, ALL).unwrap(),
+        );
+        assert!(
+            (ec.energy - er.energy).abs() <= 1e-13 * ec.energy.abs().max(1e-3),
+            "{what}"
+        );
+        let (rc, rr) = (sorted(ec.residual.clone()), sorted(er.residual.clone()));
+        let rmax = max_abs(&rc);
+        for (a, b) in rc.iter().zip(&rr) {
+            assert!(
+                (a - b).abs() <= 1e-12 * rmax.max(1e-3),
+                "{what}: residual {a:e} {b:e}"
+            );
+        }
+        let (kc, kr) = (ec.tangent.unwrap(), er.tangent.unwrap());
+        let eig = |k: &BandMatrix| {
+            sorted(
+                k.to_dense()
+                    .self_adjoint_eigenvalues(faer::Side::Lower)
+                    .unwrap(),
+            )
+        };
+        let (lc, lr) = (eig(&kc), eig(&kr));
+        let lmax = max_abs(&lc);
+        for (a, b) in lc.iter().zip(&lr) {
+            assert!(
+                (a - b).abs() <= 1e-12 * lmax,
+                "{what}: eigenvalue {a:e} {b:e}"
+            );
+        }
+        assert_eq!(
+            kc.ldlt().unwrap().inertia(),
+            kr.ldlt().unwrap().inertia(),
+            "{what}"
+        );
+        let zero = vec![0.0; dc.ndof()];
+        let (nc, nr) = (
+            newton(&dc, zero.clone(), p, 1e-12).unwrap(),
+            newton(&dr, zero, p, 1e-12).unwrap(),
+        );
+        let (mc, mr) = (dc.measures(&nc), dr.measures(&nr));
+        for (a, b) in [
+            (mc.tip_x, mr.tip_x),
+            (mc.tip_y, mr.tip_y),
+            (mc.tip_rotation, mr.tip_rotation),
+            (mc.end_shortening, mr.end_shortening),
+        ] {
+            assert!((a - b).abs() <= 1e-11, "{what}: measure {a:e} {b:e}");
+        }
+    }
+    assert!(bordered >= 4, "{bordered} bordered cases");
+}
