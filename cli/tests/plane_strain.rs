@@ -344,19 +344,34 @@ fn the_default_mesh_is_refined_across_the_thickness_past_the_spurious_onset() {
 }
 
 #[test]
+fn the_refinement_reaches_elements_8_times_as_long_as_thick() {
+    // L/H = 2, mode 2 (strain 0.418) on 8 elements along: 8 x 4 finds a point past its
+    // onset; 8 x 8 (aspect 2, onset 0.3175) and 8 x 16 (aspect 4, 0.3725) cannot verify it
+    // and are skipped; 8 x 32 (aspect 8, no onset found below 0.45) finds the slab's mode,
+    // verified. Its error is the mesh's: +8.3e-4 measured, where 4 x 16, 8 x 32 and 16 x 64
+    // (all aspect 8) give 1.03e-2, 8.3e-4, 5.8e-5 (order 3.6-3.8, Q2's 4 for eigenvalues);
+    // tolerance 1.5e-3. Numbered by rows (nx < ny), the search takes about 2 s.
+    let v = pinned_strip_json(&["--slenderness", "2", "--mode", "2"]);
+    assert_eq!(v["outcome"], "ok", "{v}");
+    assert_eq!(v["thickness_elements"], 32, "{v}");
+    let err = v["error_vs_slab"].as_f64().unwrap();
+    assert!(err.abs() < 1.5e-3, "{err}");
+}
+
+#[test]
 fn the_refinement_stops_at_its_cap_and_names_the_meshes_tried() {
-    // L/H = 2, mode 2 on 6 elements along: 6 x 4 and 6 x 8 find points past their onsets
-    // (0.2275 at aspect 1.33, 0.3175 at 2.67), 6 x 16 (aspect 5.33, onset 0.3725) finds the
-    // slab's mode (strain 0.418, +0.16% measured) but past its onset; 6 x 32 would exceed
-    // the cap of 16 across: NOT verified, with the three meshes.
-    let v = pinned_strip_json(&["--slenderness", "2", "--mode", "2", "--elements", "6"]);
+    // L/H = 1, mode 1 (strain 0.409) on the default 8 elements along: up to 8 x 32 the
+    // elements are at most 4 times as long as thick (onset 0.3725), so every mesh finds its
+    // point past its onset; 8 x 64 would exceed the cap of 32 across: NOT verified, with the
+    // four meshes.
+    let v = pinned_strip_json(&["--slenderness", "1", "--mode", "1"]);
     let outcome = v["outcome"].as_str().unwrap();
-    assert!(outcome.starts_with("NOT verified: mode 2"), "{outcome}");
+    assert!(outcome.starts_with("NOT verified: mode 1"), "{outcome}");
     assert!(
-        outcome.contains("meshes tried (along x across): 6 x 4, 6 x 8, 6 x 16;"),
+        outcome.contains("meshes tried (along x across): 8 x 4, 8 x 8, 8 x 16, 8 x 32;"),
         "{outcome}"
     );
-    assert_eq!(v["thickness_elements"], 16, "{v}");
+    assert_eq!(v["thickness_elements"], 32, "{v}");
 }
 
 #[test]

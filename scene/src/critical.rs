@@ -275,11 +275,14 @@ pub fn evaluate_discrete(
 }
 
 /// The most elements across the thickness that [`evaluate_plane_strain_refining`] goes to:
-/// from the default 4, two doublings, to elements 4 times as long as thick on the default
-/// mesh (`4 L/H` along; Q2 onset 0.3725). A third doubling (onset past 0.45) would cost about
-/// 8 times the second (measured at `L/H = 5`, mode 3, 20 elements along: 0.40 s, 1.8 s and
-/// 16 s on 4, 8 and 16 across).
-pub const MAX_REFINED_THICKNESS_ELEMENTS: usize = 16;
+/// from the default 4, three doublings, to elements 8 times as long as thick on the default
+/// mesh (`4 L/H` along; Q2: no onset found below 0.45, so the slab's modes at strains
+/// 0.418-0.449, `L/H = 2` modes 2-3 and `L/H = 3` mode 3, are verified there: +8.3e-4,
+/// +2.5e-3, +8.3e-4 on 8 x 32, 8 x 32, 12 x 32). Measured at `L/H = 5`, mode 3, 20 elements
+/// along: 0.18 s, 0.65 s, 2.8 s and 9.0 s on 4, 8, 16 and 32 across (2026-12-24; the strip
+/// is numbered along the shorter direction, so 32 across costs like 20 along). Only a point
+/// past the onset of every mesh before it goes to the last.
+pub const MAX_REFINED_THICKNESS_ELEMENTS: usize = 32;
 
 /// The strip column's critical load on the default mesh across the thickness
 /// ([`softbeam_incremental::StripResolution::default`], 4 elements), refined when needed.
@@ -460,7 +463,8 @@ const QUAD: StripElement = StripElement::Quadrilateral;
 /// Elements across the thickness of the Scott-Vogelius strip when none are given. It needs no
 /// refinement past an onset (it has none) but is less accurate per unknown than Q2: the
 /// pinned column at `L/H = 2`, mode 2, is 2.4% above the slab on 8 x 8 and 0.6% on 8 x 16
-/// (Q2 finds spurious modes there on every mesh up to 16 across); mode 1, on the meshes
+/// (Q2 finds spurious modes there on every mesh up to 16 across, and verifies it on 8 x 32
+/// to +8.3e-4); mode 1, on the meshes
 /// `H/2, H/4, H/8, H/16`: 8.7e-2, 9.4e-3, 8.9e-4, 7.2e-5 (orders 3.2, 3.4, 3.6 towards 4).
 pub const SCOTT_VOGELIUS_THICKNESS_ELEMENTS: usize = 8;
 

@@ -167,18 +167,18 @@ fn a_scene_critical_analysis_refines_across_the_thickness_like_the_cli() {
         c.outcome
     );
     assert_eq!(c.thickness_elements, Some(4));
-    // When no mesh up to 16 across is enough, the meshes tried are named (L/H = 2, mode 2:
-    // strain 0.409 past every Q2 onset).
+    // When no mesh up to 32 across is enough, the meshes tried are named (L/H = 1, mode 1:
+    // strain 0.409 past the onset of every mesh of 8 along up to 32 across).
     let c = critical(
         &PLATEN_CRITICAL
-            .replace("slenderness = 5.0", "slenderness = 2.0")
-            .replace("mode = 3", "mode = 2"),
+            .replace("slenderness = 5.0", "slenderness = 1.0")
+            .replace("mode = 3", "mode = 1"),
     );
     assert!(
         c.outcome
-            .contains("meshes tried (along x across): 8 x 4, 8 x 8, 8 x 16;"),
+            .contains("meshes tried (along x across): 8 x 4, 8 x 8, 8 x 16, 8 x 32;"),
         "{}",
         c.outcome
     );
-    assert_eq!(c.thickness_elements, Some(16));
+    assert_eq!(c.thickness_elements, Some(32));
 }
