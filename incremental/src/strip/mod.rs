@@ -162,9 +162,12 @@ pub fn newton_cotes(k: usize) -> Vec<f64> {
 
 /// Largest `ndof kd^2` of a strip mesh (the banded `LDL^T` takes `ndof kd^2 / 2`
 /// multiply-adds; its storage `ndof (kd + 1)` numbers is then at most `2e10 / kd` numbers):
-/// 2.9 s per factorisation on this project's 2-core machine (3.3 G multiply-adds/s,
-/// `band_profile 14000 1 480`: `n = 84000`, `kd = 480`, 323 MB), so that the largest accepted
-/// mesh's critical search (tens of factorisations) finishes in minutes. Before this limit a
+/// 2.9 s per factorisation on this project's 2-core machine when set (3.3 G multiply-adds/s,
+/// `band_profile 14000 1 480`: `n = 84000`, `kd = 480`, 323 MB; a loaded machine), 0.98 s
+/// with the column kernels and 0.51 s with the panel kernel on an unloaded one (2026-12-24),
+/// so that the largest accepted mesh's critical search (tens of factorisations) finishes in
+/// minutes. Not raised with the faster kernel: the memory at the limit, `8 n (kd + 1)` bytes,
+/// grows with it (about 3.7 GB at most within [`MAX_ELEMENTS`]). Before this limit a
 /// 20000 x 50 Q2 mesh was accepted and aborted allocating 67 GB.
 pub const MAX_FACTOR_WORK: f64 = 2e10;
 
