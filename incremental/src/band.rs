@@ -23,7 +23,8 @@ pub const MUL_VEC_ROWS: usize = 8;
 /// strip's, 16 Q2 elements across) 378 / 164 us.
 pub const MUL_VEC_MIN_KD: usize = 12;
 
-/// A symmetric matrix stored by its lower band: entry `(i, j)` with `j <= i <= j + kd`.
+/// A symmetric matrix stored by its lower band: entry `(i, j)` with `j <= i <= j + kd`; with a
+/// border ([`Self::zeros_bordered`]) also every entry of its last `p` rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMatrix {
     /// Size of the banded part (the matrix is `n + p` square).
@@ -432,7 +433,8 @@ impl BandMatrix {
     }
 
     /// An `n x n` zero matrix with `kd` sub-diagonals in `spare`'s storage when `spare` has
-    /// that shape (zeroed), else newly allocated: [`Self::zeros`] without the allocation.
+    /// that shape (zeroed; a bordered `spare` never has), else newly allocated:
+    /// [`Self::zeros`] without the allocation.
     pub fn zeros_reusing(n: usize, kd: usize, spare: Option<BandMatrix>) -> Self {
         let kd_eff = kd.min(n.saturating_sub(1));
         match spare {
