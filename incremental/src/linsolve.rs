@@ -295,10 +295,72 @@ mod tests {
         k
     }
 
-    /// The LU fallback with a cached symbolic analysis (same pattern, new values; then a new
-    /// pattern) gives exactly faer's fresh `sp_lu` solution, and that solution solves the
-    /// system: residual `<= 1e-13 max (|K| |x|)` (pivoted LU backward error `~ n eps` times
-    /// a small growth factor, here `n <= 40`).
+    /// A bordered band (`BandMatrix::zeros_bordered`, the strip numbered by rows) takes the
+    /// same fallback as a plain one: with a zero pivot in its band, or in its Schur
+    /// complement (`S = [[0, 1], [1, 0]]`: `K` nonsingular, its unpivoted `LDL^T` not), the
+    /// pivoted LU (built from `triplets`, border included) solves it: residual `<= 1e-13`
+    /// of `max |K| |x|`, as for the plain band.
+    #[test]
+    fn bordered_matrices_fall_back_to_the_lu() {
+        let (n, kd, p) = (30usize, 4usize, 2usize);
+        let m = n - p;
+        let build = |zero_band: bool| {
+            let mut k = BandMatrix::zeros_bordered(n, kd, p);
+            for j in 0..m {
+                if !(zero_band && j == 0) {
+                    k.add(j, j, 4.0 + (j % 3) as f64);
+                }
+                for d in 1..=kd.min(m - 1 - j) {
+                    k.add(j + d, j, 0.5 / d as f64);
+                }
+            }
+            for r in 0..p {
+                for j in 0..m {
+                    k.add(m + r, j, ((j + 3 * r) as f64 * 0.7).sin());
+                }
+            }
+            k
+        };
+        // Band pivot zero: LDL^T fails, LU at once.
+        let k = build(true);
+        assert!(k.ldlt().is_err());
+        // Schur pivot zero: C = B^T A^-1 B + [[0, 1], [1, 0]].
+        let mut k2 = build(false);
+        let a = {
+            let mut a = BandMatrix::zeros(m, kd);
+            for j in 0..m {
+                for i in j..=(j + kd).min(m - 1) {
+                    a.add(i, j, k2.get(i, j));
+                }
+            }
+            a.ldlt().unwrap()
+        };
+        let b: Vec<Vec<f64>> = (0..p)
+            .map(|r| (0..m).map(|j| k2.get(m + r, j)).collect())
+            .collect();
+        for (r, br) in b.iter().enumerate() {
+            let z = a.solve(br);
+            for (c, bc) in b.iter().enumerate().take(r + 1) {
+                let btz: f64 = bc.iter().zip(&z).map(|(x, y)| x * y).sum();
+                k2.add(m + r, m + c, btz + if r == c { 0.0 } else { 1.0 });
+            }
+        }
+        assert!(k2.ldlt().is_err());
+        for k in [k, k2] {
+            let f = Factor::new(&k).unwrap();
+            assert!(f.lu_built());
+            let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let x = f.solve(&rhs).unwrap();
+            let kx = k.mul_vec(&x);
+            let scale = k.abs_mul_vec(&x).iter().fold(0.0f64, |a, v| a.max(*v));
+            let res = kx
+                .iter()
+                .zip(&rhs)
+                .fold(0.0f64, |a, (y, bi)| a.max((y - bi).abs()));
+            assert!(res <= 1e-13 * scale, "residual {res:e}");
+        }
+    }
+
     /// The paired solve is bit for bit two single solves, on a trusted factor and on a
     /// checked one (large pivot growth).
     #[test]
@@ -327,6 +389,10 @@ mod tests {
         }
     }
 
+    /// The LU fallback with a cached symbolic analysis (same pattern, new values; then a new
+    /// pattern) gives exactly faer's fresh `sp_lu` solution, and that solution solves the
+    /// system: residual `<= 1e-13 max (|K| |x|)` (pivoted LU backward error `~ n eps` times
+    /// a small growth factor, here `n <= 40`).
     #[test]
     fn lu_fallback_with_cached_symbolic_matches_fresh_lu() {
         for (n, kd, c) in [
