@@ -3,7 +3,7 @@
 //! slab's closed-form critical loads (theory Sec. 9), modes 1-3 at `L/H = 2, 3, 5, 10, 20`, at
 //! the named resolutions, and the observed convergence order of each element degree.
 //!
-//! `cargo run --release -p softbeam-tests --example slab_table` (about 20 s on 2 cores).
+//! `cargo run --release -p softbeam-tests --example slab_table` (about 35 s on 2 cores).
 //! Exits 1, naming the case, when a case listed as reachable misses `1e-7`, when a point is
 //! labelled otherwise than its strain and the element's tabulated spurious onset say, or when
 //! an element degree does not converge at order `2k - 1/2` or better.
@@ -33,13 +33,15 @@ fn cases() -> Vec<Case> {
         c(2.0, 2, None),
         c(2.0, 3, None),
         c(3.0, 1, Some((4, 5, 4))),
-        // Reachable (Q4 on 6 x 16, aspect 8: -2.3e-8) but 280 s: measured by hand, not here.
-        c(3.0, 2, None),
+        // Aspect 8 (onset 0.3775): 3 s since the strip is numbered by rows where nx < ny
+        // (280 s when first measured by hand, numbered by columns on a loaded machine).
+        c(3.0, 2, Some((4, 6, 16))),
         c(3.0, 3, None),
         c(5.0, 1, Some((4, 4, 4))),
         c(5.0, 2, Some((4, 8, 8))),
-        // Q4 on 5 x 8 (aspect 8) gives 2.8e-6; 1e-7 needs about 10 x 16: minutes.
-        c(5.0, 3, None),
+        // Aspect 8: Q4 on 5 x 8 gives 2.8e-6, 10 x 16 +3.7e-8 (about 10 s by rows; 174 s by
+        // columns before the panel kernel).
+        c(5.0, 3, Some((4, 10, 16))),
         c(10.0, 1, Some((4, 8, 4))),
         c(10.0, 2, Some((4, 8, 4))),
         c(10.0, 3, Some((4, 16, 4))),
