@@ -349,13 +349,14 @@ fn the_refinement_reaches_elements_8_times_as_long_as_thick() {
     // onset; 8 x 8 (aspect 2, onset 0.3175) and 8 x 16 (aspect 4, 0.3725) cannot verify it
     // and are skipped; 8 x 32 (aspect 8, no onset found below 0.45) finds the slab's mode,
     // verified. Its error is the mesh's: +8.3e-4 measured, where 4 x 16, 8 x 32 and 16 x 64
-    // (all aspect 8) give 1.03e-2, 8.3e-4, 5.8e-5 (order 3.6-3.8, Q2's 4 for eigenvalues);
-    // tolerance 1.5e-3. Numbered by rows (nx < ny), the search takes about 2 s.
+    // (all aspect 8) give 1.03e-2, 8.3e-4, 5.8e-5 (order 3.6-3.8, Q2's 4 for eigenvalues).
+    // Tolerance 1e-3: from 4 x 16's 1.03e-2 the halving stays below it for any observed
+    // order above 3.4 (2^3.4 = 10.6). Numbered by rows (nx < ny), about 2 s.
     let v = pinned_strip_json(&["--slenderness", "2", "--mode", "2"]);
     assert_eq!(v["outcome"], "ok", "{v}");
     assert_eq!(v["thickness_elements"], 32, "{v}");
     let err = v["error_vs_slab"].as_f64().unwrap();
-    assert!(err.abs() < 1.5e-3, "{err}");
+    assert!(err.abs() < 1e-3, "{err}");
 }
 
 #[test]

@@ -358,7 +358,12 @@ impl BandMatrix {
     /// overwritten, it grows if short): the same factor bit for bit, without allocating the
     /// `n (kd + 1)` numbers (and, for large `n`, without the page faults of fresh memory).
     pub fn ldlt_reusing(&self, storage: Option<Vec<f64>>) -> Result<BandLdlt, BandError> {
-        let mut f = dispatch(LdltOp(self, storage))?;
+        self.with_border(dispatch(LdltOp(self, storage))?)
+    }
+
+    /// The band's factor `f` completed with the border's ([`Self::border_factor`]; `f` as it
+    /// is for a plain band).
+    fn with_border(&self, mut f: BandLdlt) -> Result<BandLdlt, BandError> {
         if self.p > 0 {
             let b = self.border_factor(&f)?;
             f.pivot_growth = f.pivot_growth.max(b.growth);
@@ -367,16 +372,11 @@ impl BandMatrix {
         Ok(f)
     }
 
-    /// [`Self::ldlt_reusing`] with the portable kernels (tests).
+    /// [`Self::ldlt_reusing`] with the multiply-add `M` (tests: the portable kernels).
     #[cfg(test)]
     fn ldlt_with_border<M: Madd>(&self) -> BandLdlt {
-        let mut f = self.ldlt_with::<M>(None).expect("factorable");
-        if self.p > 0 {
-            let b = self.border_factor(&f).expect("factorable border");
-            f.pivot_growth = f.pivot_growth.max(b.growth);
-            f.border = Some(Box::new(b));
-        }
-        f
+        let f = self.ldlt_with::<M>(None).expect("factorable");
+        self.with_border(f).expect("factorable border")
     }
 
     /// The border's part of the factorisation of `K = [A B; B^T C]` (`A` the band, `f` its
@@ -469,6 +469,16 @@ impl BandMatrix {
                 0,
             )
         });
+        if kd >= BLOCKED_MIN_KD && done == 0 {
+            factor_blocked::<M>(&mut l, &colmax, kd, n, &mut max_ratio)?;
+            return Ok(BandLdlt {
+                n,
+                kd,
+                l,
+                pivot_growth: max_ratio,
+                border: None,
+            });
+        }
         // The column kernels' copies of the undivided columns and multipliers (4 kd numbers),
         // once per factorisation: on the stack for the beams' bands, else one allocation.
         let mut small = [0.0f64; 64];
@@ -481,23 +491,13 @@ impl BandMatrix {
         };
         // Two columns at a time while both have a whole band below them (and there is a
         // band: kd >= 1), then one at a time.
-        if kd >= BLOCKED_MIN_KD && done == 0 {
-            factor_blocked::<M>(&mut l, &colmax, kd, n, &mut max_ratio)?;
-            return Ok(BandLdlt {
-                n,
-                kd,
-                l,
-                pivot_growth: max_ratio,
-                border: None,
-            });
-        }
         let mut j = done;
         while kd > 0 && j + kd + 2 <= n {
             factor_two_columns::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio, scratch)?;
             j += 2;
         }
         for j in j..n {
-            factor_column::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio, scratch)?;
+            factor_column::<M>(&mut l, &colmax, j, kd, n, &mut max_ratio, scratch, n)?;
         }
         Ok(BandLdlt {
             n,
@@ -694,35 +694,18 @@ fn factor_blocked<M: Madd>(
     use faer::linalg::matmul::triangular::{matmul, BlockStructure};
     use faer::{Accum, MatMut, MatRef, Par};
     let w = kd + 1;
-    let mut v = vec![0.0f64; kd * PANEL];
-    let mut lt = vec![0.0f64; kd * PANEL];
-    let mut ct = vec![0.0f64; kd * PANEL];
+    // The panel's columns before their division, then C21 and L21 (each `kd x PANEL`).
+    let mut buffers = vec![0.0f64; 3 * kd * PANEL];
+    let (v, rest) = buffers.split_at_mut(kd * PANEL);
+    let (lt, ct) = rest.split_at_mut(kd * PANEL);
     let mut j0 = 0;
     while j0 < n {
         let j1 = (j0 + PANEL).min(n);
         let b = j1 - j0;
-        // Panel columns one at a time: rows of column c are c+1 ..= c+m; the updates reach
-        // the panel's columns c+1 .. j1 only.
-        for (q, cmax) in colmax[j0..j1].iter().enumerate() {
-            let c = j0 + q;
-            let base = c * w;
-            let dc = l[base];
-            check_pivot(c, n, dc)?;
-            let m = kd.min(n - 1 - c);
-            let vc = &mut v[q * kd..q * kd + m];
-            vc.copy_from_slice(&l[base + 1..base + 1 + m]);
-            let reach = m.min(j1 - 1 - c);
-            for d in 1..=m {
-                let lij = vc[d - 1] / dc;
-                l[base + d] = lij;
-                if d <= reach {
-                    let ibase = (c + d) * w;
-                    for (x, cr) in l[ibase..ibase + m + 1 - d].iter_mut().zip(&vc[d - 1..]) {
-                        *x = M::nmadd(*x, *cr, lij);
-                    }
-                }
-            }
-            *max_ratio = max_ratio.max(cmax / dc.abs());
+        // Panel columns one at a time, each updating the panel's later columns only; its
+        // undivided column stays in `v`.
+        for (q, vq) in v.chunks_exact_mut(kd).take(b).enumerate() {
+            factor_column::<M>(l, colmax, j0 + q, kd, n, max_ratio, vq, j1)?;
         }
         let mt = kd.min(n - j1);
         if mt > 0 {
@@ -761,8 +744,10 @@ fn factor_blocked<M: Madd>(
 
 /// One column `j` of the factorisation (any bandwidth; also the last columns of the fixed
 /// kernels, whose sub-diagonal part is shorter): the updates of the trailing band are
-/// contiguous axpys of length `m + 1 - d`. `scratch` holds at least `kd` numbers (the
-/// column's copy).
+/// contiguous axpys of length `m + 1 - d`, into the columns before `last` only (`n`: all;
+/// a panel's end in [`factor_blocked`], whose later columns are updated by one product).
+/// `scratch` holds at least `kd` numbers: the column before its division, left there.
+#[allow(clippy::too_many_arguments)] // the column's position, its scratch and its reach
 #[inline(always)]
 fn factor_column<M: Madd>(
     l: &mut [f64],
@@ -772,12 +757,14 @@ fn factor_column<M: Madd>(
     n: usize,
     max_ratio: &mut f64,
     scratch: &mut [f64],
+    last: usize,
 ) -> Result<(), BandError> {
     let w = kd + 1;
     let base = j * w;
     let dj = l[base];
     check_pivot(j, n, dj)?;
     let m = kd.min(n - 1 - j);
+    let reach = m.min(last - 1 - j);
     // Column j below the diagonal holds D_j * L_ij; convert to L_ij and update the trailing
     // band: K_ik -= (D_j L_ij) L_kj.
     let c = &mut scratch[..m];
@@ -785,10 +772,12 @@ fn factor_column<M: Madd>(
     for d in 1..=m {
         let lij = c[d - 1] / dj;
         l[base + d] = lij;
-        let ibase = (j + d) * w;
-        // update column i = j + d, rows i..=j+m: K[r, i] -= c_r * L_ij
-        for (x, cr) in l[ibase..ibase + m + 1 - d].iter_mut().zip(&c[d - 1..]) {
-            *x = M::nmadd(*x, *cr, lij);
+        if d <= reach {
+            let ibase = (j + d) * w;
+            // update column i = j + d, rows i..=j+m: K[r, i] -= c_r * L_ij
+            for (x, cr) in l[ibase..ibase + m + 1 - d].iter_mut().zip(&c[d - 1..]) {
+                *x = M::nmadd(*x, *cr, lij);
+            }
         }
     }
     *max_ratio = max_ratio.max(colmax[j] / dj.abs());

@@ -351,12 +351,7 @@ mod tests {
             assert!(f.lu_built());
             let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
             let x = f.solve(&rhs).unwrap();
-            let kx = k.mul_vec(&x);
-            let scale = k.abs_mul_vec(&x).iter().fold(0.0f64, |a, v| a.max(*v));
-            let res = kx
-                .iter()
-                .zip(&rhs)
-                .fold(0.0f64, |a, (y, bi)| a.max((y - bi).abs()));
+            let (res, scale) = residual(&k, &x, &rhs);
             assert!(res <= 1e-13 * scale, "residual {res:e}");
         }
     }
@@ -414,14 +409,20 @@ mod tests {
             for (i, xi) in x.iter().enumerate() {
                 assert_eq!(xi.to_bits(), rhs[(i, 0)].to_bits(), "n {n} c {c} row {i}");
             }
-            let kx = k.mul_vec(&x);
-            let scale = k.abs_mul_vec(&x).iter().fold(0.0f64, |m, v| m.max(*v));
-            let res = kx
-                .iter()
-                .zip(&b)
-                .fold(0.0f64, |m, (a, bi)| m.max((a - bi).abs()));
+            let (res, scale) = residual(&k, &x, &b);
             assert!(res <= 1e-13 * scale, "residual {res:e}");
         }
+    }
+
+    /// `(max |K x - b|, max |K| |x|)`: the residual of `x` and the size of its terms.
+    fn residual(k: &BandMatrix, x: &[f64], b: &[f64]) -> (f64, f64) {
+        let res = k
+            .mul_vec(x)
+            .iter()
+            .zip(b)
+            .fold(0.0f64, |m, (a, bi)| m.max((a - bi).abs()));
+        let scale = k.abs_mul_vec(x).iter().fold(0.0f64, |m, v| m.max(*v));
+        (res, scale)
     }
 
     /// Componentwise backward error of `x` for `K x = b`.
