@@ -3,7 +3,7 @@
 //! slab's closed-form critical loads (theory Sec. 9), modes 1-3 at `L/H = 2, 3, 5, 10, 20`, at
 //! the named resolutions, and the observed convergence order of each element degree.
 //!
-//! `cargo run --release -p softbeam-tests --example slab_table` (about 35 s on 2 cores).
+//! `cargo run --release -p softbeam-tests --example slab_table` (about 3.5 min on 2 cores).
 //! Exits 1, naming the case, when a case listed as reachable misses `1e-7`, when a point is
 //! labelled otherwise than its strain and the element's tabulated spurious onset say, or when
 //! an element degree does not converge at order `2k - 1/2` or better.
@@ -30,13 +30,17 @@ fn cases() -> Vec<Case> {
     let c = |s, mode, mesh| Case { s, mode, mesh };
     vec![
         c(2.0, 1, Some((4, 4, 8))),
-        c(2.0, 2, None),
-        c(2.0, 3, None),
+        // Aspect 16 (no spurious onset up to 0.45): Q4 on 4 x 32 gives +1.5e-6, 8 x 64
+        // +7.7e-9 (85 s).
+        c(2.0, 2, Some((4, 6, 48))),
+        // Strain 0.449, next to Biot's 0.456: 6 x 48 gives +7.0e-7.
+        c(2.0, 3, Some((4, 8, 64))),
         c(3.0, 1, Some((4, 5, 4))),
         // Aspect 8 (onset 0.3775): 3 s since the strip is numbered by rows where nx < ny
         // (280 s when first measured by hand, numbered by columns on a loaded machine).
         c(3.0, 2, Some((4, 6, 16))),
-        c(3.0, 3, None),
+        // The same half-wave and strain as L/H 2 mode 2 (6 x 32: +1.5e-6; 12 x 64: +7.7e-9).
+        c(3.0, 3, Some((4, 9, 48))),
         c(5.0, 1, Some((4, 4, 4))),
         c(5.0, 2, Some((4, 8, 8))),
         // Aspect 8: Q4 on 5 x 8 gives 2.8e-6, 10 x 16 +3.7e-8 (about 10 s by rows; 174 s by

@@ -111,10 +111,13 @@ pub const SLENDERNESS_RANGE: (f64, f64) = (1e-2, 500.0);
 /// along the axis push it back; higher degrees bring it forward. (Very coarse meshes show an
 /// earlier index rise that is the slab's own mode resolved more than 2% off, e.g. Q2 on 3 x 2
 /// elements at `L/H = 5`: not a spurious mode, and not in the table.) Measured by
-/// `strip::tests::explore_onset` (ignored; release, 2026-12-17). E.g. Q2 between platens at
+/// `strip::tests::explore_onset` (ignored; release, 2026-12-17; aspect 16 on 2026-12-24:
+/// none on Q2, Q3 and Q4 at `L/H = 5` on 5 x 16 and 10 x 32, Q3 and Q4 at `L/H = 2` on
+/// 4 x 32, Q4 at `L/H = 2` on 8 x 64 and at `L/H = 3` on 6 x 32; aspect 32, Q3 and Q4 on
+/// 5 x 32 at `L/H = 5`: none either). E.g. Q2 between platens at
 /// `L/H = 5` on 20 x 4 (square) elements finds a critical load `p = 1.48` for mode 3 (strain
 /// 0.236, the spurious onset) where the slab has `1.96` (strain 0.28).
-pub const SPURIOUS_ONSET: [(f64, [Option<f64>; 3]); 7] = [
+pub const SPURIOUS_ONSET: [(f64, [Option<f64>; 3]); 8] = [
     (0.125, [Some(0.3525), Some(0.33), Some(0.2925)]),
     (0.25, [Some(0.30), Some(0.2425), Some(0.235)]),
     (0.5, [Some(0.1975), Some(0.20), Some(0.19)]),
@@ -122,6 +125,7 @@ pub const SPURIOUS_ONSET: [(f64, [Option<f64>; 3]); 7] = [
     (2.0, [Some(0.3175), Some(0.2275), Some(0.1825)]),
     (4.0, [Some(0.3725), Some(0.33), Some(0.275)]),
     (8.0, [None, Some(0.415), Some(0.3775)]),
+    (16.0, [None, None, None]),
 ];
 
 /// The strain past which Qk elements of aspect `hx / hy = aspect` may have spurious modes

@@ -903,31 +903,90 @@ fn spurious_onset(d: &StripDiscretisation) -> Option<f64> {
     })
 }
 
+/// `cargo test --release -p softbeam-incremental --lib strip::tests::explore_onset -- --ignored
+/// --nocapture`; `ONSET_CASES="k:L/H:nx:ny,..."` replaces the default cases.
 #[test]
 #[ignore = "exploration: spurious onset against the element aspect"]
 fn explore_onset() {
-    for order in [2usize, 3, 4] {
-        for (s, nx, ny) in [
-            (5.0, 80usize, 4usize),
-            (5.0, 80, 2),
-            (5.0, 7, 4),
-            (5.0, 3, 4),
-            (5.0, 3, 2),
-        ] {
-            let c = StripConfig {
-                order,
-                ..StripConfig::platen_column(s, nx, ny)
-            };
-            let d = StripDiscretisation::new(&c).unwrap();
-            let t = std::time::Instant::now();
-            let onset = spurious_onset(&d);
-            println!(
-                "k {order} s {s} {nx}x{ny} hx/hy {:.2}: onset {onset:?} ({:.1} s)",
-                s * ny as f64 / nx as f64,
-                t.elapsed().as_secs_f64()
-            );
+    let default: Vec<(usize, f64, usize, usize)> = [2usize, 3, 4]
+        .into_iter()
+        .flat_map(|k| {
+            [
+                (5.0, 80, 4),
+                (5.0, 80, 2),
+                (5.0, 7, 4),
+                (5.0, 3, 4),
+                (5.0, 3, 2),
+            ]
+            .map(|(s, nx, ny)| (k, s, nx, ny))
+        })
+        .collect();
+    let cases = match std::env::var("ONSET_CASES") {
+        Ok(v) => v
+            .split(',')
+            .map(|c| {
+                let f: Vec<&str> = c.split(':').collect();
+                (
+                    f[0].parse().unwrap(),
+                    f[1].parse().unwrap(),
+                    f[2].parse().unwrap(),
+                    f[3].parse().unwrap(),
+                )
+            })
+            .collect(),
+        Err(_) => default,
+    };
+    for (order, s, nx, ny) in cases {
+        let c = StripConfig {
+            order,
+            ..StripConfig::platen_column(s, nx, ny)
+        };
+        let d = StripDiscretisation::new(&c).unwrap();
+        let t = std::time::Instant::now();
+        let onset = spurious_onset(&d);
+        println!(
+            "k {order} s {s} {nx}x{ny} hx/hy {:.2}: onset {onset:?} ({:.1} s)",
+            s * ny as f64 / nx as f64,
+            t.elapsed().as_secs_f64()
+        );
+    }
+}
+
+#[test]
+fn no_spurious_mode_on_elements_16_times_as_long_as_thick() {
+    // Aspect 16 is tabulated as free of spurious modes up to 0.45 (`None`). Near Biot's 0.456
+    // the slab's modes crowd (from strain 0.447 on, all of them lie below the strain + 2 %),
+    // and a mesh resolves only the first few, so the check is the onset's own criterion: no
+    // more negative eigenvalues than slab modes below the strain (+2 %), at the strains of the
+    // high-strain slab cases (0.418, 0.449) and on meshes other than those measured. A
+    // spurious mode there fails it: Q4 elements 8 times as long as thick (onset 0.3875) have
+    // more at 0.418 (checked below).
+    let slabs = |s: f64| -> Vec<f64> { (1..=200).map(|n| slab(s, n)).collect() };
+    let excess = |order: usize, s: f64, nx: usize, ny: usize, e: f64| -> i64 {
+        let c = StripConfig {
+            order,
+            ..StripConfig::platen_column(s, nx, ny)
+        };
+        let d = StripDiscretisation::new(&c).unwrap();
+        let a = 1.0 - e;
+        let index = constrained_eigen(&d, &homogeneous(&d, a), a.powi(-3) - a).1;
+        let count = slabs(s).iter().filter(|x| **x < e * 1.02).count();
+        index as i64 - count as i64
+    };
+    for (order, s, nx, ny) in [
+        (4usize, 2.0, 2usize, 16usize),
+        (3, 3.0, 3, 16),
+        (2, 4.0, 2, 8),
+    ] {
+        for e in [0.418, 0.449] {
+            let x = excess(order, s, nx, ny, e);
+            assert!(x <= 0, "Q{order} L/H {s} {nx} x {ny} at {e}: {x} spurious");
         }
     }
+    assert!(
+        excess(4, 2.0, 4, 16, 0.418) > 0,
+        "aspect 8 has spurious modes at 0.418"
+    );
 }
 
 #[test]
@@ -940,7 +999,9 @@ fn spurious_onset_lookup_takes_the_smaller_neighbour() {
     assert_eq!(spurious_onset_strain(3, 0.7), 0.1625);
     assert_eq!(spurious_onset_strain(4, 5.0), 0.275);
     assert_eq!(spurious_onset_strain(2, 100.0), 0.45);
-    assert_eq!(spurious_onset_strain(4, 100.0), 0.3775);
+    assert_eq!(spurious_onset_strain(4, 12.0), 0.3775);
+    assert_eq!(spurious_onset_strain(4, 16.0), 0.45);
+    assert_eq!(spurious_onset_strain(4, 100.0), 0.45);
     assert!((spurious_onset_strain(2, 0.01) - (0.3525 - 0.05)).abs() < 1e-15);
     assert!((spurious_onset_strain(3, f64::NAN) - (0.33 - 0.05)).abs() < 1e-15);
 }
