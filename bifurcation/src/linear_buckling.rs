@@ -10,6 +10,26 @@
 //! Solved by subspace iteration on `K0^-1 (-KG)` for its largest positive eigenvalues
 //! `mu = 1/p` with Rayleigh-Ritz in the `K0` inner product (`K0` is positive definite for any
 //! scene without a mechanism). Cost per sweep: `m` banded solves and products, `m = count + 4`.
+//!
+//! # Constrained problems
+//! With constraint multipliers (the strip's pressures) `K0` is a saddle-point matrix, so the
+//! iteration uses an unsymmetric Rayleigh-Ritz in the Euclidean inner product
+//! (`run_unsymmetric`). `KG` couples displacements and multipliers (the change of the
+//! linearised constraint `det F = 1` along the pre-buckling state), which makes the pencil
+//! non-definite, and on short strips its leading eigenvalues are complex: Q2 4 x 16 at
+//! `L/H = 2`, the largest `mu` are `0.517 +- 0.151i` and a cloud of modulus about 0.29
+//! (`cargo run --release -p softbeam-bifurcation --example linear_pencil_spectrum`), so no
+//! Ritz value converges; the iteration stops after `COMPLEX_SWEEPS` sweeps with a complex
+//! wanted value. Then the pencil is taken with the coupling projected out, `P (-KG) P` with
+//! `P` zeroing the multipliers ([`DiscreteProblem::constraint_dofs`]; the constraint held at
+//! its unloaded linearisation): the images `K0^-1 P (-KG) P x` satisfy the unloaded
+//! constraint, on which `K0` is positive definite, so that pencil is definite, its spectrum
+//! real (there 1.32, 0.43, 0.29), and the symmetric iteration converges. It ignores the
+//! constraint's change, so where the full pencil converges it is less accurate (Q2 20 x 4 at
+//! `L/H = 10`: mode 2 `p = 0.1299` against the full pencil's 0.1393 and the finite-strain
+//! 0.1390), and the full pencil is tried first.
+//!
+//! [`DiscreteProblem::constraint_dofs`]: softbeam_incremental::DiscreteProblem::constraint_dofs
 
 use nalgebra::DMatrix;
 use softbeam_incremental::band::BandMatrix;
@@ -124,13 +144,25 @@ pub fn linear_buckling_to(
     let neg_kg_band = kp
         .scaled_difference(&km, -1.0 / (2.0 * h))
         .ok_or(LinearBucklingError::Layout)?;
-    let neg_kg = |x: &[f64]| -> Vec<f64> { neg_kg_band.mul_vec(x) };
+    let neg_kg_full = |x: &[f64]| -> Vec<f64> { neg_kg_band.mul_vec(x) };
+    // The pencil with the constraint held at its unloaded linearisation: `P (-KG) P`, `P`
+    // zeroing the multipliers (module docs, "Constrained problems").
+    let multipliers = d.constraint_dofs();
+    let neg_kg_projected = |x: &[f64]| -> Vec<f64> {
+        let mut x = x.to_vec();
+        multipliers.iter().for_each(|&i| x[i] = 0.0);
+        let mut y = neg_kg_band.mul_vec(&x);
+        multipliers.iter().for_each(|&i| y[i] = 0.0);
+        y
+    };
     // Subspace iteration converges to the largest |mu + c|. The wanted buckling loads are the
     // largest positive mu, but -KG is indefinite (the finite-strain laws stiffen in
     // compression), so large negative mu can dominate: a first pass with c = 0 finds the most
     // negative Ritz value mu_min and, if it competes, a second pass shifts by c = 1.5 |mu_min|.
     let m = (count + 4).min(n);
-    let symmetric = |shift: f64| -> Result<Ritz, LinearBucklingError> {
+    let symmetric = |neg_kg: &dyn Fn(&[f64]) -> Vec<f64>,
+                     shift: f64|
+     -> Result<Ritz, LinearBucklingError> {
         let mut x: Vec<Vec<f64>> = (0..m).map(|j| start_vector(n, j)).collect();
         let mut mus = vec![0.0; m];
         let mut track = Convergence::new(count.min(m), rtol);
@@ -186,25 +218,32 @@ pub fn linear_buckling_to(
         }
         Ok((mus, x, track.prefix()))
     };
-    let constrained = d.constraint_count() > 0;
-    let run = |shift: f64| {
-        if constrained {
-            run_unsymmetric(&f0, &neg_kg, n, m, count, rtol, shift)
-        } else {
-            symmetric(shift)
+    let two_passes = |run: &dyn Fn(f64) -> Result<Ritz, LinearBucklingError>| {
+        let (mut mus, mut x, mut done) = run(0.0)?;
+        let mu_min = mus.iter().cloned().fold(f64::INFINITY, f64::min);
+        let mu_pos = mus.iter().cloned().fold(0.0f64, f64::max);
+        if mu_min < 0.0
+            && (mus.iter().filter(|&&v| v > 0.0).count() < count || -mu_min > 0.5 * mu_pos)
+        {
+            (mus, x, done) = run(1.5 * (-mu_min))?;
         }
+        Ok::<Ritz, LinearBucklingError>((mus, x, done))
     };
-    let (mut mus, mut x, mut done) = run(0.0)?;
-    let mu_min = mus.iter().cloned().fold(f64::INFINITY, f64::min);
-    let mu_pos = mus.iter().cloned().fold(0.0f64, f64::max);
-    if mu_min < 0.0 && (mus.iter().filter(|&&v| v > 0.0).count() < count || -mu_min > 0.5 * mu_pos)
-    {
-        (mus, x, done) = run(1.5 * (-mu_min))?;
-    }
+    let constrained = d.constraint_count() > 0;
+    let (mus, x, done) = if constrained {
+        let full = two_passes(&|c| run_unsymmetric(&f0, &neg_kg_full, n, m, count, rtol, c))?;
+        if full.2 > 0 || multipliers.is_empty() {
+            full
+        } else {
+            two_passes(&|c| symmetric(&neg_kg_projected, c))?
+        }
+    } else {
+        two_passes(&|c| symmetric(&neg_kg_full, c))?
+    };
     if done == 0 {
         return Err(LinearBucklingError::NotConverged {
             sweeps: if constrained {
-                UNSYMMETRIC_SWEEPS
+                UNSYMMETRIC_SWEEPS + SYMMETRIC_SWEEPS
             } else {
                 SYMMETRIC_SWEEPS
             },
@@ -281,6 +320,7 @@ fn run_unsymmetric(
     // The last sweep's Ritz images `Y s_i`, one per Ritz value (not orthogonalised: the modes).
     let mut ritz: Vec<Vec<f64>> = Vec::new();
     let mut track = Convergence::new(count.min(m), rtol);
+    let mut complex_sweeps = 0usize;
     for sweep in 0..UNSYMMETRIC_SWEEPS {
         let y = shifted_images(f0, neg_kg, &x, shift)?;
         let h = DMatrix::from_fn(m, m, |i, j| dot(&x[i], &y[j]));
@@ -325,6 +365,12 @@ fn run_unsymmetric(
         mus = new_mus;
         if track.all() && sweep > 2 {
             return Ok((mus, ritz, count.min(m)));
+        }
+        if sweep >= 5 && real.iter().take(count.min(m)).any(|r| !r) {
+            complex_sweeps += 1;
+            if complex_sweeps >= COMPLEX_SWEEPS {
+                break;
+            }
         }
     }
     Ok((mus, ritz, track.prefix()))
@@ -388,6 +434,16 @@ const SYMMETRIC_SWEEPS: usize = 500;
 /// sweeps while the first is at 2.2768406 from sweep 25 on; the spectrum there is crowded
 /// by the elements' spurious modes) the budget bounds the cost: 500 sweeps took 5 s.
 const UNSYMMETRIC_SWEEPS: usize = 250;
+
+/// The unsymmetric iteration gives up once a wanted Ritz value has been complex in this many
+/// sweeps (from sweep 5 on): the pencil's leading eigenvalues are then a complex cloud, not
+/// real buckling loads (module docs, "Constrained problems"). Measured over the test suite
+/// (2026-12-24, release, the random starts of [`start_vector`]): the iterations that
+/// converged within 80 sweeps had at most 10 such sweeps; two more "converged" after 187 and
+/// 233 sweeps with 39 and 31 (Ritz values wandering through the cloud until two sweeps
+/// agreed by chance); the four that ran out of the 250 sweeps had 30-66, about one sweep in
+/// five.
+const COMPLEX_SWEEPS: usize = 12;
 
 /// Per Ritz value: how many sweeps in a row it changed by at most `rtol` (relative) and was
 /// real.

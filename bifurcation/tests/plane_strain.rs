@@ -149,8 +149,9 @@ fn the_two_parameter_curve_rebuilds_the_strip_at_each_slenderness() {
 /// The stability index of the linearised pencil `K0 + p KG` (negative pivots minus the
 /// pressure dofs), `KG` by the same central difference along the linear pre-buckling state
 /// as `linear_buckling` (an independent assembly of the pencil, factored by the banded
-/// `LDL^T`).
-fn pencil_index(d: &Discretisation, p: f64) -> usize {
+/// `LDL^T`); `projected`: without `KG`'s entries in the pressure rows and columns (the
+/// constraint held at its unloaded linearisation).
+fn pencil_index(d: &Discretisation, p: f64, projected: bool) -> usize {
     let need = softbeam_incremental::Need {
         residual: false,
         tangent: true,
@@ -170,8 +171,19 @@ fn pencil_index(d: &Discretisation, p: f64) -> usize {
     let mut m = k0.clone();
     // Every stored entry: the band and (numbered by rows, `nx < ny`) the dense border rows.
     let (kd, first_border) = (m.kd(), n - m.border());
+    let mut multiplier = vec![false; n];
+    d.constraint_dofs()
+        .into_iter()
+        .for_each(|i| multiplier[i] = true);
+    assert_eq!(
+        multiplier.iter().filter(|&&b| b).count(),
+        d.constraint_count()
+    );
     for j in 0..n {
         for i in j..n {
+            if projected && (multiplier[i] || multiplier[j]) {
+                continue;
+            }
             if i - j <= kd || i >= first_border {
                 m.add(i, j, p * (kp.get(i, j) - km.get(i, j)) / (2.0 * h));
             }
@@ -183,14 +195,18 @@ fn pencil_index(d: &Discretisation, p: f64) -> usize {
 #[test]
 fn linearised_buckling_of_the_strip_brackets_its_pencil_index() {
     // The strip's K0 is a saddle point (pressure multipliers), so linear_buckling uses the
-    // unsymmetric Rayleigh-Ritz variant. Its loads must be where the index of K0 + p KG rises
-    // by one: within 1e-3 either side (the estimate's tolerance is 1e-4 on the loads). The
-    // symmetric variant gave p = 109 for the first load at L/H = 2 on Q4 4 x 8 elements (the
-    // pencil's is 1.73) after 6 s.
-    for (s, nx, ny, order) in [
-        (5.0, 10usize, 2usize, 2usize),
-        (5.0, 4, 4, 4),
-        (2.0, 4, 8, 4),
+    // unsymmetric Rayleigh-Ritz variant. Its loads must be where the index of the pencil
+    // rises by one: within 1e-3 either side (the estimate's tolerance is 1e-4 on the loads).
+    // That is the full pencil K0 + p KG where its iteration converges, and the projected one
+    // (KG without its pressure rows and columns) where the full pencil's leading eigenvalues
+    // are complex: Q2 2 x 8 at L/H = 2 (its iteration ran out of its 250 sweeps before the
+    // projected fallback). The K0-symmetric variant gave p = 109 for the first load at
+    // L/H = 2 on Q4 4 x 8 elements (the full pencil's is 1.73) after 6 s.
+    for (s, nx, ny, order, projected) in [
+        (5.0, 10usize, 2usize, 2usize, false),
+        (5.0, 4, 4, 4, false),
+        (2.0, 4, 8, 4, false),
+        (2.0, 2, 8, 2, true),
     ] {
         let mut d = platen_column(s, nx, ny);
         if order != 2 {
@@ -209,23 +225,23 @@ fn linearised_buckling_of_the_strip_brackets_its_pencil_index() {
         let modes = softbeam_bifurcation::linear_buckling::linear_buckling_to(&d, 2, 1e-4)
             .expect("estimates");
         assert_eq!(modes.len(), 2);
-        if s == 2.0 {
+        if s == 2.0 && !projected {
             // Here the pencil's lowest pair is within 1e-3 of each other (index 0 -> 2 across
             // the first estimate, 4 at 1.1 p, 8 at 1.5 p: the element's spurious modes), so
             // only the first load is checked: no eigenvalue below it, one or more just above.
-            assert_eq!(pencil_index(&d, modes[0].p * (1.0 - 1e-3)), 0);
-            assert!(pencil_index(&d, modes[0].p * (1.0 + 1e-3)) >= 1);
+            assert_eq!(pencil_index(&d, modes[0].p * (1.0 - 1e-3), false), 0);
+            assert!(pencil_index(&d, modes[0].p * (1.0 + 1e-3), false) >= 1);
             continue;
         }
         for (i, m) in modes.iter().enumerate() {
             assert_eq!(
-                pencil_index(&d, m.p * (1.0 - 1e-3)),
+                pencil_index(&d, m.p * (1.0 - 1e-3), projected),
                 i,
                 "Q{order} mode {}",
                 i + 1
             );
             assert_eq!(
-                pencil_index(&d, m.p * (1.0 + 1e-3)),
+                pencil_index(&d, m.p * (1.0 + 1e-3), projected),
                 i + 1,
                 "Q{order} mode {}",
                 i + 1
@@ -374,4 +390,40 @@ fn the_scott_vogelius_strip_stays_stable_on_the_post_buckled_platen_column() {
         strain > 0.35,
         "the branch reaches past every Q2 onset: {strain}"
     );
+}
+
+#[test]
+fn the_strips_constraint_dofs_are_its_pressures() {
+    // One per negative pivot the constraints owe, distinct and in increasing order, and each a
+    // zero row of the unloaded tangent's diagonal (the saddle point's multiplier block; every
+    // displacement dof has a positive diagonal there). The linearised estimate's projected
+    // pencil zeroes exactly these.
+    for element in [StripElement::Quadrilateral, StripElement::ScottVogelius] {
+        let d = platen_column_of(element, 3.0, 3, 2);
+        let dofs = d.constraint_dofs();
+        assert_eq!(dofs.len(), d.constraint_count(), "{element:?}");
+        assert!(dofs.windows(2).all(|w| w[0] < w[1]), "{element:?}");
+        let n = d.ndof();
+        let k0 = d
+            .evaluate(
+                &vec![0.0; n],
+                0.0,
+                softbeam_incremental::Need {
+                    residual: false,
+                    tangent: true,
+                },
+            )
+            .unwrap()
+            .tangent
+            .unwrap();
+        let mut is_constraint = vec![false; n];
+        dofs.iter().for_each(|&i| is_constraint[i] = true);
+        for (i, c) in is_constraint.iter().enumerate() {
+            let diag = k0.get(i, i);
+            assert!(
+                if *c { diag == 0.0 } else { diag > 0.0 },
+                "{element:?} dof {i}: {diag}"
+            );
+        }
+    }
 }

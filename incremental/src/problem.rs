@@ -166,6 +166,15 @@ pub trait DiscreteProblem: Send + Sync + Debug {
         0
     }
 
+    /// The unknowns that are constraint multipliers (the strip's pressure coefficients), in
+    /// increasing order: rows and columns of the tangent's zero block at the unloaded state.
+    /// Empty for beams. The linearised buckling analysis projects them out of the geometric
+    /// stiffness where the full pencil has no real leading eigenvalues
+    /// (`softbeam_bifurcation::linear_buckling`).
+    fn constraint_dofs(&self) -> Vec<usize> {
+        Vec::new()
+    }
+
     /// The stability index of a factored tangent: negative pivots minus
     /// [`DiscreteProblem::constraint_count`] (`None` when the factorisation gives no inertia,
     /// or fewer negative pivots than the constraints owe, i.e. a rank-deficient constraint).

@@ -329,6 +329,11 @@ impl DiscreteProblem for StripProblem {
     fn constraint_count(&self) -> usize {
         self.strip.constraint_count()
     }
+    fn constraint_dofs(&self) -> Vec<usize> {
+        let mut dofs: Vec<usize> = self.strip.pressure_dofs().flatten().copied().collect();
+        dofs.sort_unstable();
+        dofs
+    }
     fn with_slenderness(&self, s: f64) -> Result<Discretisation, SceneError> {
         let mut scene = self.scene.clone();
         scene.slenderness = s;
