@@ -144,25 +144,29 @@ pub fn linear_buckling_to(
     let neg_kg_band = kp
         .scaled_difference(&km, -1.0 / (2.0 * h))
         .ok_or(LinearBucklingError::Layout)?;
-    let neg_kg_full = |x: &[f64]| -> Vec<f64> { neg_kg_band.mul_vec(x) };
+    // Products with a whole basis at once (`mul_vecs`: bit for bit one `mul_vec` each, the
+    // band read once for all of them).
+    let neg_kg_full = |xs: &[Vec<f64>]| -> Vec<Vec<f64>> { neg_kg_band.mul_vecs(xs) };
     // The pencil with the constraint held at its unloaded linearisation: `P (-KG) P`, `P`
     // zeroing the multipliers (module docs, "Constrained problems").
     let multipliers = d.constraint_dofs();
-    let neg_kg_projected = |x: &[f64]| -> Vec<f64> {
-        let mut x = x.to_vec();
-        multipliers.iter().for_each(|&i| x[i] = 0.0);
-        let mut y = neg_kg_band.mul_vec(&x);
-        multipliers.iter().for_each(|&i| y[i] = 0.0);
-        y
+    let neg_kg_projected = |xs: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        let mut xs = xs.to_vec();
+        for x in &mut xs {
+            multipliers.iter().for_each(|&i| x[i] = 0.0);
+        }
+        let mut ys = neg_kg_band.mul_vecs(&xs);
+        for y in &mut ys {
+            multipliers.iter().for_each(|&i| y[i] = 0.0);
+        }
+        ys
     };
     // Subspace iteration converges to the largest |mu + c|. The wanted buckling loads are the
     // largest positive mu, but -KG is indefinite (the finite-strain laws stiffen in
     // compression), so large negative mu can dominate: a first pass with c = 0 finds the most
     // negative Ritz value mu_min and, if it competes, a second pass shifts by c = 1.5 |mu_min|.
     let m = (count + 4).min(n);
-    let symmetric = |neg_kg: &dyn Fn(&[f64]) -> Vec<f64>,
-                     shift: f64|
-     -> Result<Ritz, LinearBucklingError> {
+    let symmetric = |neg_kg: &Operator, shift: f64| -> Result<Ritz, LinearBucklingError> {
         let mut x: Vec<Vec<f64>> = (0..m).map(|j| start_vector(n, j)).collect();
         let mut mus = vec![0.0; m];
         let mut track = Convergence::new(count.min(m), rtol);
@@ -196,7 +200,7 @@ pub fn linear_buckling_to(
                 }
                 ky.push(k0.mul_vec(&y[j]));
             }
-            let ay: Vec<Vec<f64>> = y.iter().map(|v| neg_kg(v)).collect();
+            let ay: Vec<Vec<f64>> = neg_kg(&y);
             let a = DMatrix::from_fn(m, m, |i, j| 0.5 * (dot(&y[i], &ay[j]) + dot(&y[j], &ay[i])));
             let eig = a.symmetric_eigen();
             let mut order: Vec<usize> = (0..m).collect();
@@ -286,7 +290,7 @@ pub fn linear_buckling_to(
 /// the number of leading values that met `rtol` (`count` unless the budget ran out).
 fn run_unsymmetric(
     f0: &Factor,
-    neg_kg: &dyn Fn(&[f64]) -> Vec<f64>,
+    neg_kg: &Operator,
     n: usize,
     m: usize,
     count: usize,
@@ -390,23 +394,36 @@ fn refill_vector(n: usize, j: usize, sweep: usize) -> Vec<f64> {
         .collect()
 }
 
+/// `-KG` (or its projection) applied to a whole basis.
+type Operator<'a> = dyn Fn(&[Vec<f64>]) -> Vec<Vec<f64>> + 'a;
+
 /// The images `K0^-1 (-KG) x + c x` of the basis (shifted operator: same eigenvectors,
-/// eigenvalues `mu + c`): one banded solve and the two band products of `-KG` per vector.
+/// eigenvalues `mu + c`): one banded solve per vector, in pairs ([`Factor::solve2`]: one pass
+/// over the factor for two, bit for bit two solves), and the band products of `-KG` for the
+/// whole basis at once.
 fn shifted_images(
     f0: &Factor,
-    neg_kg: &dyn Fn(&[f64]) -> Vec<f64>,
+    neg_kg: &Operator,
     x: &[Vec<f64>],
     shift: f64,
 ) -> Result<Vec<Vec<f64>>, LinearBucklingError> {
-    x.iter()
-        .map(|v| {
-            f0.solve(&neg_kg(v)).map(|mut y| {
-                y.iter_mut().zip(v).for_each(|(yi, vi)| *yi += shift * vi);
-                y
-            })
-        })
-        .collect::<Result<_, _>>()
-        .map_err(LinearBucklingError::from)
+    let rhs = neg_kg(x);
+    let mut y: Vec<Vec<f64>> = Vec::with_capacity(rhs.len());
+    for pair in rhs.chunks(2) {
+        match pair {
+            [a, b] => {
+                let (ya, yb) = f0.solve2(a, b)?;
+                y.push(ya);
+                y.push(yb);
+            }
+            [a] => y.push(f0.solve(a)?),
+            _ => {}
+        }
+    }
+    for (yi, v) in y.iter_mut().zip(x) {
+        yi.iter_mut().zip(v).for_each(|(a, b)| *a += shift * b);
+    }
+    Ok(y)
 }
 
 /// `sum_r w(r) y_r`.

@@ -22,6 +22,10 @@ pub const MUL_VEC_ROWS: usize = 8;
 /// 13.5 / 15.1 us, kd = 16 25.2 / 16.8 us, 32 49.2 / 23.7 us, 64 101 / 42 us, 139 (the
 /// strip's, 16 Q2 elements across) 378 / 164 us.
 pub const MUL_VEC_MIN_KD: usize = 12;
+/// Columns per block of [`BandMatrix::mul_vecs`] (a multiple of [`MUL_VEC_ROWS`]): at the
+/// strip's `kd` of 100-500, 64 columns are 50-250 KB of the band, within the L2 cache of
+/// this project's machine.
+pub const MUL_VECS_COLUMNS: usize = 64;
 
 /// A symmetric matrix stored by its lower band: entry `(i, j)` with `j <= i <= j + kd`; with a
 /// border ([`Self::zeros_bordered`]) also every entry of its last `p` rows.
@@ -194,14 +198,46 @@ impl BandMatrix {
         y
     }
 
+    /// `K x` for every `x` of `xs`, bit for bit [`Self::mul_vec`] of each: the same operations
+    /// per vector, taken over blocks of [`MUL_VECS_COLUMNS`] columns for all vectors in turn,
+    /// so each block of the band is read from memory once for all of them (a band larger than
+    /// the cache otherwise streams once per vector: the strip's, tens of MB). Cost
+    /// `2 n (2 kd + 1)` flops per vector.
+    pub fn mul_vecs(&self, xs: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let n = self.n;
+        let mut ys: Vec<Vec<f64>> = xs.iter().map(|_| vec![0.0; n + self.p]).collect();
+        let mut j = 0;
+        while j < n {
+            let end = (j + MUL_VECS_COLUMNS).min(n);
+            for (x, y) in xs.iter().zip(ys.iter_mut()) {
+                self.band_mul_columns(x, y, j, end);
+            }
+            j = end;
+        }
+        for (x, y) in xs.iter().zip(ys.iter_mut()) {
+            self.border_mul_add(x, y, false);
+        }
+        ys
+    }
+
     /// [`Self::mul_vec`] of the band part (`y` has the full length, its border rows zero).
     fn band_mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.n + self.p];
+        self.band_mul_columns(x, &mut y, 0, self.n);
+        y
+    }
+
+    /// The band part's contributions of columns `start..end` to `y += K x`, in
+    /// [`Self::band_mul_vec`]'s order: `start` a multiple of [`MUL_VEC_ROWS`] (the groups of
+    /// columns start at 0), so that consecutive ranges give the operations of one pass.
+    fn band_mul_columns(&self, x: &[f64], y: &mut [f64], start: usize, end: usize) {
         const R: usize = MUL_VEC_ROWS;
+        debug_assert_eq!(start % R, 0, "column ranges start at a group");
         let (n, kd, w) = (self.n, self.kd, self.kd + 1);
-        let mut y = vec![0.0; n + self.p];
-        let mut j = 0;
-        // Groups whose rows' bands end inside the matrix.
-        while kd >= MUL_VEC_MIN_KD && j + R - 1 + kd < n {
+        let mut j = start;
+        // Groups whose rows' bands end inside the matrix (`end` a multiple of R or n: a
+        // group never straddles two ranges).
+        while kd >= MUL_VEC_MIN_KD && j + R - 1 + kd < n && j + R <= end {
             // The lower parts first: row j + r's sum needs column j + r - 1's contribution.
             for r in 0..R {
                 let col = &self.data[(j + r) * w + 1..(j + r + 1) * w];
@@ -226,7 +262,7 @@ impl BandMatrix {
             y[j..j + R].copy_from_slice(&acc);
             j += R;
         }
-        for j in j..n {
+        for j in j..end {
             let base = j * w;
             y[j] += self.data[base] * x[j];
             for d in 1..=kd.min(n - 1 - j) {
@@ -235,7 +271,6 @@ impl BandMatrix {
                 y[j] += a * x[j + d];
             }
         }
-        y
     }
 
     /// `y = |K| |x|` (entrywise absolute values): the size of the terms that make up `K x`,
@@ -1582,6 +1617,45 @@ mod tests {
                             f.pivot_growth()
                         );
                         assert_eq!(f.inertia(), (neg, 0, n - neg), "{name} kd {kd} n {n}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// `mul_vecs` is `mul_vec` of each vector bit for bit: bands below and above
+    /// `MUL_VEC_MIN_KD` (one column at a time and grouped rows), sizes that end a block of
+    /// `MUL_VECS_COLUMNS` before, at and after the band's end, with and without a border.
+    #[test]
+    fn mul_vecs_is_mul_vec_of_each_bit_for_bit() {
+        let mut rng = Rng(0xb0de_2026_1224_0002);
+        for kd in [3usize, MUL_VEC_MIN_KD, 40, 139] {
+            for n in [
+                1usize,
+                7,
+                MUL_VECS_COLUMNS,
+                MUL_VECS_COLUMNS + 1,
+                3 * MUL_VECS_COLUMNS + 5,
+                500,
+            ] {
+                for p in [0usize, 2] {
+                    let mut k = BandMatrix::zeros_bordered(n + p, kd, p);
+                    let stored = k.kd();
+                    for j in 0..n + p {
+                        for i in j..n + p {
+                            if i - j <= stored || i >= n {
+                                k.add(i, j, rng.next());
+                            }
+                        }
+                    }
+                    let xs: Vec<Vec<f64>> = (0..3)
+                        .map(|_| (0..n + p).map(|_| rng.next()).collect())
+                        .collect();
+                    let ys = k.mul_vecs(&xs);
+                    for (x, y) in xs.iter().zip(&ys) {
+                        let one = k.mul_vec(x);
+                        let same = one.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits());
+                        assert!(same, "kd {kd} n {n} p {p}");
                     }
                 }
             }
