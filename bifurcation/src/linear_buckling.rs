@@ -458,7 +458,7 @@ const UNSYMMETRIC_SWEEPS: usize = 250;
 /// (2026-12-24, release, the random starts of [`start_vector`]): the iterations that
 /// converged within 80 sweeps had at most 10 such sweeps; two more "converged" after 187 and
 /// 233 sweeps with 39 and 31 (Ritz values wandering through the cloud until two sweeps
-/// agreed by chance); the four that ran out of the 250 sweeps had 30-66, about one sweep in
+/// agreed by chance); the five that ran out of the 250 sweeps had 30-66, about one sweep in
 /// five.
 const COMPLEX_SWEEPS: usize = 12;
 
