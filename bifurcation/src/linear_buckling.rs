@@ -63,7 +63,8 @@ pub enum LinearBucklingError {
          {sweeps} sweeps"
     )]
     NotConverged {
-        /// Sweeps done.
+        /// Sweeps done, over every pass tried (the full and the projected pencil of a
+        /// constrained problem, the shifted second pass).
         sweeps: usize,
         /// The tolerance asked for.
         rtol: f64,
@@ -217,40 +218,40 @@ pub fn linear_buckling_to(
             track.update(&new_mus, &mus, &real);
             mus = new_mus;
             if track.all() && sweep > 2 {
-                return Ok((mus, x, count.min(m)));
+                return Ok((mus, x, count.min(m), sweep + 1));
             }
         }
-        Ok((mus, x, track.prefix()))
+        Ok((mus, x, track.prefix(), SYMMETRIC_SWEEPS))
     };
+    // The sweeps of every pass are summed (what a NotConverged error reports).
     let two_passes = |run: &dyn Fn(f64) -> Result<Ritz, LinearBucklingError>| {
-        let (mut mus, mut x, mut done) = run(0.0)?;
+        let (mut mus, mut x, mut done, mut sweeps) = run(0.0)?;
         let mu_min = mus.iter().cloned().fold(f64::INFINITY, f64::min);
         let mu_pos = mus.iter().cloned().fold(0.0f64, f64::max);
         if mu_min < 0.0
             && (mus.iter().filter(|&&v| v > 0.0).count() < count || -mu_min > 0.5 * mu_pos)
         {
-            (mus, x, done) = run(1.5 * (-mu_min))?;
+            let first = sweeps;
+            (mus, x, done, sweeps) = run(1.5 * (-mu_min))?;
+            sweeps += first;
         }
-        Ok::<Ritz, LinearBucklingError>((mus, x, done))
+        Ok::<Ritz, LinearBucklingError>((mus, x, done, sweeps))
     };
     let constrained = d.constraint_count() > 0;
-    let (mus, x, done) = if constrained {
+    let (mus, x, done, sweeps) = if constrained {
         let full = two_passes(&|c| run_unsymmetric(&f0, &neg_kg_full, n, m, count, rtol, c))?;
         if full.2 > 0 || multipliers.is_empty() {
             full
         } else {
-            two_passes(&|c| symmetric(&neg_kg_projected, c))?
+            let projected = two_passes(&|c| symmetric(&neg_kg_projected, c))?;
+            (projected.0, projected.1, projected.2, full.3 + projected.3)
         }
     } else {
         two_passes(&|c| symmetric(&neg_kg_full, c))?
     };
     if done == 0 {
         return Err(LinearBucklingError::NotConverged {
-            sweeps: if constrained {
-                UNSYMMETRIC_SWEEPS + SYMMETRIC_SWEEPS
-            } else {
-                SYMMETRIC_SWEEPS
-            },
+            sweeps,
             rtol,
             estimate: mus
                 .iter()
@@ -286,8 +287,9 @@ pub fn linear_buckling_to(
 /// Ritz vector is the null vector of `H - lambda I` (smallest singular vector). The physical
 /// eigenvalues are real; a complex pair among the wanted ones is not converged yet. Cost per
 /// sweep: `m` banded solves and two band products each, plus `O(m^3)`.
-/// Returns `(mu, vectors, converged)`, `mu` in decreasing order (unshifted), `converged`
-/// the number of leading values that met `rtol` (`count` unless the budget ran out).
+/// Returns `(mu, vectors, converged, sweeps)`, `mu` in decreasing order (unshifted),
+/// `converged` the number of leading values that met `rtol` (`count` unless the budget ran
+/// out or the iteration stopped on complex values, [`COMPLEX_SWEEPS`]), `sweeps` those done.
 fn run_unsymmetric(
     f0: &Factor,
     neg_kg: &Operator,
@@ -325,7 +327,9 @@ fn run_unsymmetric(
     let mut ritz: Vec<Vec<f64>> = Vec::new();
     let mut track = Convergence::new(count.min(m), rtol);
     let mut complex_sweeps = 0usize;
+    let mut sweeps = 0;
     for sweep in 0..UNSYMMETRIC_SWEEPS {
+        sweeps = sweep + 1;
         let y = shifted_images(f0, neg_kg, &x, shift)?;
         let h = DMatrix::from_fn(m, m, |i, j| dot(&x[i], &y[j]));
         let ev = h.complex_eigenvalues();
@@ -368,7 +372,7 @@ fn run_unsymmetric(
         track.update(&new_mus, &mus, &real);
         mus = new_mus;
         if track.all() && sweep > 2 {
-            return Ok((mus, ritz, count.min(m)));
+            return Ok((mus, ritz, count.min(m), sweeps));
         }
         if sweep >= 5 && real.iter().take(count.min(m)).any(|r| !r) {
             complex_sweeps += 1;
@@ -377,7 +381,7 @@ fn run_unsymmetric(
             }
         }
     }
-    Ok((mus, ritz, track.prefix()))
+    Ok((mus, ritz, track.prefix(), sweeps))
 }
 
 /// The `j`-th deterministic start vector of the subspace (length `n`).
@@ -438,8 +442,8 @@ fn combine(y: &[Vec<f64>], w: impl Fn(usize) -> f64) -> Vec<f64> {
     v
 }
 
-/// Ritz values, their vectors and how many leading values converged.
-type Ritz = (Vec<f64>, Vec<Vec<f64>>, usize);
+/// Ritz values, their vectors, how many leading values converged, and the sweeps done.
+type Ritz = (Vec<f64>, Vec<Vec<f64>>, usize, usize);
 
 /// Sweep budget of the symmetric iteration (the beams): the most any test needed was 193
 /// (rtol `1e-4`).

@@ -19,39 +19,39 @@ use std::time::Instant;
 /// The accuracy the issue asks for.
 const TARGET: f64 = 1e-7;
 
-/// One case: `L/H`, mode, and the named mesh `(k, nx, ny)` (`None`: beyond the elements).
+/// One case: `L/H`, mode, and the named mesh `(k, nx, ny)`.
 struct Case {
     s: f64,
     mode: u32,
-    mesh: Option<(usize, usize, usize)>,
+    mesh: (usize, usize, usize),
 }
 
 fn cases() -> Vec<Case> {
     let c = |s, mode, mesh| Case { s, mode, mesh };
     vec![
-        c(2.0, 1, Some((4, 4, 8))),
+        c(2.0, 1, (4, 4, 8)),
         // Aspect 16 (no spurious onset up to 0.45): Q4 on 4 x 32 gives +1.5e-6, 8 x 64
         // +7.7e-9 (85 s).
-        c(2.0, 2, Some((4, 6, 48))),
+        c(2.0, 2, (4, 6, 48)),
         // Strain 0.449, next to Biot's 0.456: 6 x 48 gives +7.0e-7.
-        c(2.0, 3, Some((4, 8, 64))),
-        c(3.0, 1, Some((4, 5, 4))),
+        c(2.0, 3, (4, 8, 64)),
+        c(3.0, 1, (4, 5, 4)),
         // Aspect 8 (onset 0.3775): 3 s since the strip is numbered by rows where nx < ny
         // (280 s when first measured by hand, numbered by columns on a loaded machine).
-        c(3.0, 2, Some((4, 6, 16))),
+        c(3.0, 2, (4, 6, 16)),
         // The same half-wave and strain as L/H 2 mode 2 (6 x 32: +1.5e-6; 12 x 64: +7.7e-9).
-        c(3.0, 3, Some((4, 9, 48))),
-        c(5.0, 1, Some((4, 4, 4))),
-        c(5.0, 2, Some((4, 8, 8))),
+        c(3.0, 3, (4, 9, 48)),
+        c(5.0, 1, (4, 4, 4)),
+        c(5.0, 2, (4, 8, 8)),
         // Aspect 8: Q4 on 5 x 8 gives 2.8e-6, 10 x 16 +3.7e-8 (about 10 s by rows; 174 s by
         // columns before the panel kernel).
-        c(5.0, 3, Some((4, 10, 16))),
-        c(10.0, 1, Some((4, 8, 4))),
-        c(10.0, 2, Some((4, 8, 4))),
-        c(10.0, 3, Some((4, 16, 4))),
-        c(20.0, 1, Some((4, 16, 4))),
-        c(20.0, 2, Some((4, 16, 4))),
-        c(20.0, 3, Some((4, 16, 4))),
+        c(5.0, 3, (4, 10, 16)),
+        c(10.0, 1, (4, 8, 4)),
+        c(10.0, 2, (4, 8, 4)),
+        c(10.0, 3, (4, 16, 4)),
+        c(20.0, 1, (4, 16, 4)),
+        c(20.0, 2, (4, 16, 4)),
+        c(20.0, 3, (4, 16, 4)),
     ]
 }
 
@@ -90,6 +90,7 @@ fn main() -> ExitCode {
     let mut rows = Vec::new();
     let cs = cases();
     // Two workers (the machine's cores), rows printed in order.
+    // A worker that panicked leaves its cases without a result (reported as failures).
     let results: Vec<Option<Outcome>> = std::thread::scope(|sc| {
         let chunks: Vec<Vec<(usize, &Case)>> = (0..2)
             .map(|w| cs.iter().enumerate().filter(|(i, _)| i % 2 == w).collect())
@@ -100,17 +101,22 @@ fn main() -> ExitCode {
                 sc.spawn(move || {
                     chunk
                         .into_iter()
-                        .map(|(i, c)| (i, c.mesh.map(|(k, nx, ny)| run(c.s, c.mode, k, nx, ny))))
+                        .map(|(i, c)| {
+                            let (k, nx, ny) = c.mesh;
+                            (i, run(c.s, c.mode, k, nx, ny))
+                        })
                         .collect::<Vec<_>>()
                 })
             })
             .collect();
-        let mut all: Vec<(usize, Option<_>)> = handles
+        let mut all: Vec<Option<Outcome>> = cs.iter().map(|_| None).collect();
+        for (i, r) in handles
             .into_iter()
             .flat_map(|h| h.join().unwrap_or_default())
-            .collect();
-        all.sort_by_key(|(i, _)| *i);
-        all.into_iter().map(|(_, r)| r).collect()
+        {
+            all[i] = Some(r);
+        }
+        all
     });
     println!("| L/H | mode | slab strain | element | mesh (nx x ny) | aspect hx/hy | spurious onset (strain) | rel. error vs slab | within 1e-7 | s |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
@@ -118,8 +124,9 @@ fn main() -> ExitCode {
         let slab = slab_critical(Support::Pinned, c.s, c.mode)
             .map(|x| x.strain)
             .unwrap_or(f64::NAN);
-        match (c.mesh, r) {
-            (Some((k, nx, ny)), Some(Ok((err, e, outcome, secs)))) => {
+        let (k, nx, ny) = c.mesh;
+        match r {
+            Some(Ok((err, e, outcome, secs))) => {
                 let aspect = c.s * ny as f64 / nx as f64;
                 let onset = spurious_onset_strain(k, aspect);
                 let met = err.abs() <= TARGET;
@@ -144,17 +151,24 @@ fn main() -> ExitCode {
                     if met { "yes" } else { "NO" }
                 ));
             }
-            (Some(_), Some(Err(e))) => {
+            Some(Err(e)) => {
                 failures.push(e.clone());
                 rows.push(format!(
                     "| {} | {} | {slab:.4} | | | | | failed: {e} | NO | |",
                     c.s, c.mode
                 ));
             }
-            _ => rows.push(format!(
-                "| {} | {} | {slab:.4} | beyond the elements (see below) | | | | | | |",
-                c.s, c.mode
-            )),
+            None => {
+                let e = format!(
+                    "L/H {} mode {}: no result (its worker panicked)",
+                    c.s, c.mode
+                );
+                failures.push(e.clone());
+                rows.push(format!(
+                    "| {} | {} | {slab:.4} | | | | | failed: {e} | NO | |",
+                    c.s, c.mode
+                ));
+            }
         }
     }
     for r in &rows {
