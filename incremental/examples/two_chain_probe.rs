@@ -1,0 +1,185 @@
+//! Issue 13 probe: is the banded `LDL^T` at `kd = 8` bound by its pivot chain's latency or by
+//! its instruction throughput? The column step of `band::factor_fixed` (without the pivot
+//! growth maxima) is run on one band of `n` columns, and on two independent bands of `n / 2`
+//! columns with their steps interleaved in one loop (two dependency chains in flight, as a
+//! twisted factorisation, top-down and bottom-up to a middle separator, would have). If the
+//! interleaved pair takes much less than the single band, the kernel waits on the chain and a
+//! two-ended factorisation would pay; if about the same, it is bound by instruction count.
+//!
+//! The probe is compiled for the CPU by flags, not by the library's run-time dispatch:
+//! `RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=/tmp/probe-target cargo run --release
+//! -p softbeam-incremental --example two_chain_probe [n] [reps]` (without the flags `mul_add` is
+//! not fused and the times mean nothing).
+//!
+//! 2026-12-25, AMD EPYC (2 cores, a CI build on the other core), n = 1200, three runs: one
+//! band 15.8-15.9 us (one outlier 22.9), two interleaved 13.7-14.0 us (0.87-0.88 of one), one
+//! band of 600 alone 7.5-8.2 us. Two chains in flight save about 12%: the kernel is bound by
+//! its instruction throughput, not by the pivot chain's latency, so a two-ended (twisted)
+//! factorisation would not bring it within 2x of the chain floor.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+const KD: usize = 8;
+const W: usize = KD + 1;
+const P: usize = 2 * KD;
+
+/// The register-carried state of the column loop of `band::factor_fixed` (pivot, column
+/// `j`'s undivided sub-diagonal, column `j + 1`).
+#[derive(Clone, Copy)]
+struct Chain {
+    dj: f64,
+    cp: [f64; P],
+    nx: [f64; P],
+}
+
+impl Chain {
+    #[inline(always)]
+    fn start(l: &[f64]) -> Self {
+        let mut cp = [0.0; P];
+        cp[..KD].copy_from_slice(&l[1..=KD]);
+        let mut nx = [0.0; P];
+        nx[..W].copy_from_slice(&l[W..2 * W]);
+        Self { dj: l[0], cp, nx }
+    }
+
+    /// Column `j`: the operations of `factor_fixed`'s loop body, in its order.
+    #[inline(always)]
+    fn step(&mut self, l: &mut [f64], j: usize) {
+        let win = &mut l[j * W..(j + KD + 1) * W];
+        let dj = self.dj;
+        let mut lv = [0.0f64; KD];
+        for (v, cr) in lv.iter_mut().zip(&self.cp[..KD]) {
+            *v = cr / dj;
+        }
+        win[0] = dj;
+        win[1..=KD].copy_from_slice(&lv);
+        let l0 = lv[0];
+        let dn = (-self.cp[0]).mul_add(l0, self.nx[0]);
+        let mut cn = [0.0f64; P];
+        for ((v, x), cr) in cn[..KD]
+            .iter_mut()
+            .zip(&self.nx[1..=KD])
+            .zip(&self.cp[1..=KD])
+        {
+            *v = (-cr).mul_add(l0, *x);
+        }
+        let l1 = lv[1];
+        let mut nn = [0.0f64; P];
+        let c2 = &win[2 * W..3 * W];
+        for ((v, x), cr) in nn[..KD].iter_mut().zip(&c2[..KD]).zip(&self.cp[1..=KD]) {
+            *v = (-cr).mul_add(l1, *x);
+        }
+        nn[KD] = c2[KD];
+        for d in 3..=KD {
+            let ld = lv[d - 1];
+            let col = &mut win[d * W..d * W + KD];
+            for (x, cr) in col.iter_mut().zip(&self.cp[d - 1..d - 1 + KD]) {
+                *x = (-cr).mul_add(ld, *x);
+            }
+        }
+        self.dj = dn;
+        self.cp = cn;
+        self.nx = nn;
+    }
+}
+
+#[inline(always)]
+fn one(l: &mut [f64], cols: usize) -> f64 {
+    let mut c = Chain::start(l);
+    for j in 0..cols {
+        c.step(l, j);
+    }
+    c.dj
+}
+
+#[inline(always)]
+fn two(a: &mut [f64], b: &mut [f64], cols: usize) -> f64 {
+    let mut ca = Chain::start(a);
+    let mut cb = Chain::start(b);
+    for j in 0..cols {
+        ca.step(a, j);
+        cb.step(b, j);
+    }
+    ca.dj + cb.dj
+}
+
+/// A diagonally dominant band of `n` columns (its `LDL^T` exists without pivoting).
+fn band(n: usize) -> Vec<f64> {
+    let mut l = vec![0.0; n * W];
+    for j in 0..n {
+        for d in 0..W {
+            l[j * W + d] = if d == 0 {
+                4.0 * KD as f64 + 1.0
+            } else {
+                (((j + d) * 7 + j * 3) as f64).sin()
+            };
+        }
+    }
+    l
+}
+
+/// Minimum over batches of 20 calls of `f` (seconds per call).
+#[inline(always)]
+fn time(reps: usize, mut f: impl FnMut() -> f64) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..reps.div_ceil(20) {
+        let t = Instant::now();
+        for _ in 0..20 {
+            black_box(f());
+        }
+        best = best.min(t.elapsed().as_secs_f64() / 20.0);
+    }
+    best
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let n: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(1200);
+    let reps: usize = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(5000);
+    if n < 4 * W {
+        eprintln!(
+            "n = {n}: at least {} columns (two bands of two windows each)",
+            4 * W
+        );
+        std::process::exit(2);
+    }
+    let src = band(n);
+    let half = band(n / 2);
+    let (mut l, mut a, mut b) = (src.clone(), half.clone(), half.clone());
+    let t1 = time(
+        reps,
+        #[inline(always)]
+        || {
+            l.copy_from_slice(&src);
+            one(&mut l, n - KD - 1)
+        },
+    );
+    let t2 = time(
+        reps,
+        #[inline(always)]
+        || {
+            a.copy_from_slice(&half);
+            b.copy_from_slice(&half);
+            two(&mut a, &mut b, n / 2 - KD - 1)
+        },
+    );
+    let th = time(
+        reps,
+        #[inline(always)]
+        || {
+            a.copy_from_slice(&half);
+            one(&mut a, n / 2 - KD - 1)
+        },
+    );
+    println!(
+        "kd {KD}: one band of {n} columns {:.2} us; two bands of {} interleaved {:.2} us \
+         ({:.2} of one); one band of {} alone {:.2} us",
+        1e6 * t1,
+        n / 2,
+        1e6 * t2,
+        t2 / t1,
+        n / 2,
+        1e6 * th
+    );
+}
