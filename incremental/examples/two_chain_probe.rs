@@ -16,6 +16,17 @@
 //! band of 600 alone 7.5-8.2 us. Two chains in flight save about 12%: the kernel is bound by
 //! its instruction throughput, not by the pivot chain's latency, so a two-ended (twisted)
 //! factorisation would not bring it within 2x of the chain floor.
+//!
+//! It also times the step by pairs of pivots (`Chain::step2`: the operations of two single
+//! steps on every entry in the same order, checked bit for bit, but each trailing column
+//! loaded and stored once for both pivots): 0.79-0.83 of the single steps on a quiet machine
+//! (15.1-15.8 against 18.4-19.5 us, four runs, 2026-12-25). Ported into `band::factor_fixed`
+//! (as a loop over pairs before the single step, all five fixed bandwidths) it was slower,
+//! not faster: callgrind of `band_profile 200 200` counted 404 k instructions per
+//! factorisation against 314 k (80-81 M against 63 M for 201 calls; 66 M with only `kd = 8`
+//! instantiated and the maxima left out), 22-24 us against 17 us, so the port was reverted.
+//! Why the same loop compiles to fewer instructions here than inside the library's dispatch
+//! is not found yet; it is the lead for issue 13's factorisation target.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -82,12 +93,105 @@ impl Chain {
         self.cp = cn;
         self.nx = nn;
     }
+
+    /// Columns `j` and `j + 1` in one pass: the same operations on every entry in the same
+    /// order as `step(j)` then `step(j + 1)`, but each trailing column loaded and stored once
+    /// for both pivots.
+    #[inline(always)]
+    fn step2(&mut self, l: &mut [f64], j: usize) {
+        let win = &mut l[j * W..(j + KD + 2) * W];
+        let dj = self.dj;
+        let mut lv = [0.0f64; P];
+        for (v, cr) in lv[..KD].iter_mut().zip(&self.cp[..KD]) {
+            *v = cr / dj;
+        }
+        win[0] = dj;
+        win[1..=KD].copy_from_slice(&lv[..KD]);
+        // Column j + 1 by pivot j (registers): its pivot and undivided column.
+        let l0 = lv[0];
+        let d1 = (-self.cp[0]).mul_add(l0, self.nx[0]);
+        let mut c1 = [0.0f64; P];
+        for ((v, x), cr) in c1[..KD]
+            .iter_mut()
+            .zip(&self.nx[1..=KD])
+            .zip(&self.cp[1..=KD])
+        {
+            *v = (-cr).mul_add(l0, *x);
+        }
+        let mut lw = [0.0f64; P];
+        for (v, cr) in lw[..KD].iter_mut().zip(&c1[..KD]) {
+            *v = cr / d1;
+        }
+        win[W] = d1;
+        win[W + 1..W + 1 + KD].copy_from_slice(&lw[..KD]);
+        // Column j + 2 (rows j+2..=j+2+KD): pivot j on rows up to j + KD, pivot j + 1 on
+        // rows up to j + 1 + KD; the next pivot and its undivided column.
+        let c2 = &win[2 * W..3 * W];
+        let mut t = [0.0f64; P];
+        t[..W].copy_from_slice(c2);
+        let l1 = lv[1];
+        for (x, cr) in t[..KD].iter_mut().zip(&self.cp[1..=KD]) {
+            *x = (-cr).mul_add(l1, *x);
+        }
+        let m0 = lw[0];
+        let d2 = (-c1[0]).mul_add(m0, t[0]);
+        let mut c2n = [0.0f64; P];
+        for ((v, x), cr) in c2n[..KD].iter_mut().zip(&t[1..=KD]).zip(&c1[1..=KD]) {
+            *v = (-cr).mul_add(m0, *x);
+        }
+        // Column j + 3 (rows j+3..=j+3+KD), the next step's column j + 1, in registers.
+        let c3 = &win[3 * W..4 * W];
+        let mut u = [0.0f64; P];
+        u[..W].copy_from_slice(c3);
+        let l2 = lv[2];
+        for (x, cr) in u[..KD].iter_mut().zip(&self.cp[2..2 + KD]) {
+            *x = (-cr).mul_add(l2, *x);
+        }
+        let m1 = lw[1];
+        for (x, cr) in u[..KD].iter_mut().zip(&c1[1..=KD]) {
+            *x = (-cr).mul_add(m1, *x);
+        }
+        // Columns j + d, d = 4..=KD + 1, in memory: pivot j (rows j+d..=j+KD), then pivot
+        // j + 1 (rows j+d..=j+1+KD).
+        for d in 4..=KD {
+            let la = lv[d - 1];
+            let lb = lw[d - 2];
+            let col = &mut win[d * W..d * W + KD];
+            for (r, x) in col.iter_mut().enumerate() {
+                let a = (-self.cp[d - 1 + r]).mul_add(la, *x);
+                *x = (-c1[d - 2 + r]).mul_add(lb, a);
+            }
+        }
+        // Column j + KD + 1: pivot j + 1 only (outside pivot j's band).
+        let lb = lw[KD - 1];
+        let col = &mut win[(KD + 1) * W..(KD + 1) * W + KD];
+        for (x, cr) in col.iter_mut().zip(&c1[KD - 1..2 * KD - 1]) {
+            *x = (-cr).mul_add(lb, *x);
+        }
+        self.dj = d2;
+        self.cp = c2n;
+        self.nx = u;
+    }
 }
 
 #[inline(always)]
 fn one(l: &mut [f64], cols: usize) -> f64 {
     let mut c = Chain::start(l);
     for j in 0..cols {
+        c.step(l, j);
+    }
+    c.dj
+}
+
+#[inline(always)]
+fn paired(l: &mut [f64], cols: usize) -> f64 {
+    let mut c = Chain::start(l);
+    let mut j = 0;
+    while j + 1 < cols {
+        c.step2(l, j);
+        j += 2;
+    }
+    if j < cols {
         c.step(l, j);
     }
     c.dj
@@ -171,6 +275,31 @@ fn main() {
             a.copy_from_slice(&half);
             one(&mut a, n / 2 - KD - 1)
         },
+    );
+    let mut q = src.clone();
+    let tp = time(
+        reps,
+        #[inline(always)]
+        || {
+            q.copy_from_slice(&src);
+            paired(&mut q, n - KD - 1)
+        },
+    );
+    l.copy_from_slice(&src);
+    let d1 = one(&mut l, n - KD - 1);
+    q.copy_from_slice(&src);
+    let d2 = paired(&mut q, n - KD - 1);
+    // Columns from `n - KD - 1` on are the loop's final state (not stored by the probe).
+    let m = (n - KD - 1) * W;
+    let same = d1.to_bits() == d2.to_bits()
+        && l[..m]
+            .iter()
+            .zip(&q[..m])
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+    println!(
+        "kd {KD}: paired steps {:.2} us ({:.2} of single steps; the same factor bit for bit: {same})",
+        1e6 * tp,
+        tp / t1
     );
     println!(
         "kd {KD}: one band of {n} columns {:.2} us; two bands of {} interleaved {:.2} us \
