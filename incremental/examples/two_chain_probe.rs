@@ -25,8 +25,13 @@
 //! not faster: callgrind of `band_profile 200 200` counted 404 k instructions per
 //! factorisation against 314 k (80-81 M against 63 M for 201 calls; 66 M with only `kd = 8`
 //! instantiated and the maxima left out), 22-24 us against 17 us, so the port was reverted.
-//! Why the same loop compiles to fewer instructions here than inside the library's dispatch
-//! is not found yet; it is the lead for issue 13's factorisation target.
+//! Instructions are not what the pairs save: `PROBE_ONLY=one` or `PROBE_ONLY=paired` runs
+//! only that kernel `reps` times (for callgrind), and `valgrind --tool=callgrind` of
+//! `two_chain_probe 1200 200` counts 233 instructions per column for the single steps and 261
+//! for the pairs, which are faster all the same (fewer loads and stores of the trailing
+//! columns). Why the port inside the library's dispatch is slower is not found yet (no
+//! hardware counters on this machine's VM); it is the lead for issue 13's factorisation
+//! target.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -250,6 +255,20 @@ fn main() {
     }
     let src = band(n);
     let half = band(n / 2);
+    if let Ok(only) = std::env::var("PROBE_ONLY") {
+        let mut l = src.clone();
+        let mut acc = 0.0;
+        for _ in 0..reps {
+            l.copy_from_slice(&src);
+            acc += if only == "paired" {
+                paired(&mut l, n - KD - 1)
+            } else {
+                one(&mut l, n - KD - 1)
+            };
+        }
+        println!("{acc}");
+        return;
+    }
     let (mut l, mut a, mut b) = (src.clone(), half.clone(), half.clone());
     let t1 = time(
         reps,
