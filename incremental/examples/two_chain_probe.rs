@@ -30,8 +30,11 @@
 //! `two_chain_probe 1200 200` counts 233 instructions per column for the single steps and 261
 //! for the pairs, which are faster all the same (fewer loads and stores of the trailing
 //! columns). Why the port inside the library's dispatch is slower is not found yet (no
-//! hardware counters on this machine's VM); it is the lead for issue 13's factorisation
-//! target.
+//! hardware counters on this machine's VM; it is as slow compiled with `target-cpu` flags,
+//! and with only `kd = 8` instantiated). Measured against the library rather than against the
+//! probe's own single steps, the lead is small: the library's `band_profile 200 5000`
+//! factorisation (with the maxima) took 17.0-17.9 us in the same session, the probe's single
+//! steps 18.4-19.5 and its pairs 15.1-15.8, so pairs could save under 10%.
 
 use std::hint::black_box;
 use std::time::Instant;
