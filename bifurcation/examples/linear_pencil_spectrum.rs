@@ -10,9 +10,7 @@
 
 use nalgebra::DMatrix;
 use softbeam_incremental::newton::norm_inf;
-use softbeam_incremental::{
-    Discretisation, End, Load, LoadKind, Need, Resolution, Scene, StripResolution, Support,
-};
+use softbeam_incremental::{Discretisation, Need, Resolution, Scene, StripResolution};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -20,20 +18,14 @@ fn main() -> ExitCode {
     let num = |i: usize, d: f64| a.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(d);
     let (s, order) = (num(0, 2.0), num(1, 2.0) as usize);
     let (nx, ny) = (num(2, 4.0) as usize, num(3, 16.0) as usize);
-    let scene = Scene {
-        law: softbeam_model::LawKind::TimoshenkoExact,
-        slenderness: s,
-        left: Support::Platen,
-        right: Support::Platen,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [-1.0, 0.0],
-        })],
-        resolution: Resolution {
+    let scene = Scene::platen_column(
+        softbeam_model::LawKind::TimoshenkoExact,
+        s,
+        Resolution {
             elements: nx,
             order,
         },
-    };
+    );
     let res = StripResolution {
         thickness_elements: ny,
         ..StripResolution::default()

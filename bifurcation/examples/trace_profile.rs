@@ -22,9 +22,7 @@
 use softbeam_bifurcation::continuation::{
     fundamental_critical_state, switch_from_critical, ContinuationOptions,
 };
-use softbeam_incremental::{
-    ColumnSupports, Discretisation, Resolution, Scene, StripResolution, Support,
-};
+use softbeam_incremental::{ColumnSupports, Discretisation, Resolution, Scene, StripResolution};
 use softbeam_model::LawKind;
 use std::time::Instant;
 
@@ -38,18 +36,13 @@ fn main() {
         Some("strip") => Some(args.get(3).and_then(|a| a.parse().ok()).unwrap_or(4)),
         _ => None,
     };
-    let mut scene = Scene::column(
-        LawKind::Timoshenko,
-        10.0,
-        ColumnSupports::Pinned,
-        Resolution {
-            elements: n,
-            order: 2,
-        },
-    );
+    let res = Resolution {
+        elements: n,
+        order: 2,
+    };
     let disc = match strip_ny {
         Some(ny) => {
-            (scene.left, scene.right) = (Support::Platen, Support::Platen);
+            let scene = Scene::platen_column(LawKind::Timoshenko, 10.0, res);
             let res = StripResolution {
                 thickness_elements: ny,
                 grading: 1.0,
@@ -57,7 +50,10 @@ fn main() {
             };
             Discretisation::plane_strain(&scene, res).expect("valid strip")
         }
-        None => Discretisation::new(&scene).expect("valid scene"),
+        None => {
+            let scene = Scene::column(LawKind::Timoshenko, 10.0, ColumnSupports::Pinned, res);
+            Discretisation::new(&scene).expect("valid scene")
+        }
     };
     let crit = fundamental_critical_state(&disc, 1).expect("critical state");
     let opts = ContinuationOptions {

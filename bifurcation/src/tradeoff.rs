@@ -147,17 +147,7 @@ fn scene(case: &Case, law: LawKind, res: Resolution) -> Scene {
     let s = case.slenderness();
     match case {
         Case::CriticalPinned { .. } => Scene::column(law, s, ColumnSupports::Pinned, res),
-        Case::PlatenPostBuckling { .. } => Scene {
-            law,
-            slenderness: s,
-            left: Support::Platen,
-            right: Support::Platen,
-            loads: vec![Load::scaled(LoadKind::EndForce {
-                end: End::Right,
-                force: [-1.0, 0.0],
-            })],
-            resolution: res,
-        },
+        Case::PlatenPostBuckling { .. } => Scene::platen_column(law, s, res),
         Case::CantileverTip { .. } => Scene {
             law,
             slenderness: s,

@@ -3,8 +3,7 @@
 use softbeam_bifurcation::critical::{critical_points, CriticalOptions};
 use softbeam_incremental::strip::StripElement;
 use softbeam_incremental::{
-    solve, Discretisation, End, Linearisation, Load, LoadKind, NewtonOptions, Resolution, Scene,
-    Stats, StripResolution, Support,
+    solve, Discretisation, Linearisation, NewtonOptions, Resolution, Scene, Stats, StripResolution,
 };
 use softbeam_model::analytic::buckling::Support as ColumnSupports;
 use softbeam_model::slab::slab_critical;
@@ -15,20 +14,14 @@ fn platen_column(s: f64, nx: usize, ny: usize) -> Discretisation {
 }
 
 fn platen_column_of(element: StripElement, s: f64, nx: usize, ny: usize) -> Discretisation {
-    let sc = Scene {
-        law: LawKind::Timoshenko,
-        slenderness: s,
-        left: Support::Platen,
-        right: Support::Platen,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [-1.0, 0.0],
-        })],
-        resolution: Resolution {
+    let sc = Scene::platen_column(
+        LawKind::Timoshenko,
+        s,
+        Resolution {
             elements: nx,
             order: 2,
         },
-    };
+    );
     Discretisation::plane_strain(
         &sc,
         StripResolution {

@@ -305,6 +305,19 @@ impl Scene {
         }
     }
 
+    /// Straight column between two frictionless rigid platens (each end face plane,
+    /// perpendicular to the axis, free to slide across it; `Support::Platen`), compressed by
+    /// the right platen's end force, load parameter `p = P / (mu B H)` (compression
+    /// positive): the slab's boundary conditions (theory Sec. 9), for the strip and the beam
+    /// laws alike.
+    pub fn platen_column(law: LawKind, slenderness: f64, res: Resolution) -> Self {
+        Self {
+            left: Support::Platen,
+            right: Support::Platen,
+            ..Self::column(law, slenderness, ColumnSupports::Pinned, res)
+        }
+    }
+
     /// Checks every field and returns the scene with normalised directions.
     pub fn validated(&self) -> Result<Scene, SceneError> {
         let mut s = self.clone();

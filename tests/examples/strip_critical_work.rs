@@ -7,9 +7,7 @@
 
 use softbeam_bifurcation::critical::{critical_points, CriticalOptions};
 use softbeam_bifurcation::linear_buckling::linear_buckling_to;
-use softbeam_incremental::{
-    Discretisation, End, Load, LoadKind, Resolution, Scene, StripResolution, Support,
-};
+use softbeam_incremental::{Discretisation, Resolution, Scene, StripResolution};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -22,20 +20,14 @@ fn main() -> ExitCode {
         num(3, 8.0) as usize,
         num(4, 8.0) as usize,
     );
-    let scene = Scene {
-        law: softbeam_model::LawKind::TimoshenkoExact,
-        slenderness: s,
-        left: Support::Platen,
-        right: Support::Platen,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [-1.0, 0.0],
-        })],
-        resolution: Resolution {
+    let scene = Scene::platen_column(
+        softbeam_model::LawKind::TimoshenkoExact,
+        s,
+        Resolution {
             elements: nx,
             order,
         },
-    };
+    );
     let res = StripResolution {
         thickness_elements: ny,
         ..StripResolution::default()
