@@ -13,7 +13,8 @@
 //!
 //! 2026-12-25, AMD EPYC (2 cores, a CI build on the other core), n = 1200, three runs: one
 //! band 15.8-15.9 us (one outlier 22.9), two interleaved 13.7-14.0 us (0.87-0.88 of one), one
-//! band of 600 alone 7.5-8.2 us. Two chains in flight save about 12%: the kernel is bound by
+//! band of 600 alone 7.5-8.2 us; later, the other core idle, four runs: 0.92-0.95 (17.4-18.4
+//! against 18.4-19.5 us). Two chains in flight save 5-12%: the kernel is bound by
 //! its instruction throughput, not by the pivot chain's latency, so a two-ended (twisted)
 //! factorisation would not bring it within 2x of the chain floor.
 //!
