@@ -30,9 +30,15 @@
 //! only that kernel `reps` times (for callgrind), and `valgrind --tool=callgrind` of
 //! `two_chain_probe 1200 200` counts 233 instructions per column for the single steps and 261
 //! for the pairs, which are faster all the same (fewer loads and stores of the trailing
-//! columns). Why the port inside the library's dispatch is slower is not found yet (no
-//! hardware counters on this machine's VM; it is as slow compiled with `target-cpu` flags,
-//! and with only `kd = 8` instantiated). Measured against the library rather than against the
+//! columns). Why the port inside the library is slower (it is as slow compiled with
+//! `target-cpu` flags, and with only `kd = 8` instantiated): callgrind's per-line counts of
+//! a `line-tables-only` release build (`CARGO_PROFILE_RELEASE_DEBUG=line-tables-only`,
+//! `callgrind_annotate --auto=yes`) show its loop over the in-memory columns not unrolled:
+//! about 26 instructions per column and pair of pivots (two 4-wide multiply-adds per half
+//! column, plus index arithmetic and broadcasts on every pass), against 4 per column and
+//! pivot in the library's single-step loop, which LLVM unrolls fully. Two separate loops, one
+//! per pivot, were not unrolled either (85 M instructions). A port would need the loop
+//! unrolled by hand for each fixed bandwidth. Measured against the library rather than against the
 //! probe's own single steps, the lead is small: the library's `band_profile 200 5000`
 //! factorisation (with the maxima) took 17.0-17.9 us in the same session, the probe's single
 //! steps 18.4-19.5 and its pairs 15.1-15.8, so pairs could save under 10%.
