@@ -37,8 +37,11 @@
 //! about 26 instructions per column and pair of pivots (two 4-wide multiply-adds per half
 //! column, plus index arithmetic and broadcasts on every pass), against 4 per column and
 //! pivot in the library's single-step loop, which LLVM unrolls fully. Two separate loops, one
-//! per pivot, were not unrolled either (85 M instructions). A port would need the loop
-//! unrolled by hand for each fixed bandwidth. Measured against the library rather than against the
+//! per pivot, were not unrolled either (85 M instructions). Unrolled by hand (a macro with
+//! the column index a literal, `if d <= KD` folding per bandwidth) it took 73 M, still above
+//! the single steps' 63 M (the fused pair of multiply-adds per entry costs about 16
+//! instructions per column against 2 x 4), and no faster (19.8-28 against 18.6-21.4 us, noisy).
+//! Measured against the library rather than against the
 //! probe's own single steps, the lead is small: the library's `band_profile 200 5000`
 //! factorisation (with the maxima) took 17.0-17.9 us in the same session, the probe's single
 //! steps 18.4-19.5 and its pairs 15.1-15.8, so pairs could save under 10%.
