@@ -1,50 +1,41 @@
-//! Issue 13 probe: is the banded `LDL^T` at `kd = 8` bound by its pivot chain's latency or by
-//! its instruction throughput? The column step of `band::factor_fixed` (without the pivot
-//! growth maxima) is run on one band of `n` columns, and on two independent bands of `n / 2`
-//! columns with their steps interleaved in one loop (two dependency chains in flight, as a
-//! twisted factorisation, top-down and bottom-up to a middle separator, would have). If the
-//! interleaved pair takes much less than the single band, the kernel waits on the chain and a
-//! two-ended factorisation would pay; if about the same, it is bound by instruction count.
+//! Issue 13 probe: what bounds the banded `LDL^T` at `kd = 8`? Three kernels on a diagonally
+//! dominant band of `n` columns, each the column step of `band::factor_fixed` without the pivot
+//! growth maxima:
+//! - `one`: the single steps, as in the library;
+//! - `two`: two independent bands of `n / 2` with their steps interleaved in one loop (two
+//!   dependency chains in flight, as a two-ended "twisted" factorisation would have);
+//! - `paired`: two pivots per pass (`Chain::step2`: every entry gets the operations of two single
+//!   steps in the same order, checked bit for bit, but each trailing column is loaded and
+//!   stored once for both pivots).
 //!
-//! The probe is compiled for the CPU by flags, not by the library's run-time dispatch:
 //! `RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=/tmp/probe-target cargo run --release
-//! -p softbeam-incremental --example two_chain_probe [n] [reps]` (without the flags `mul_add` is
-//! not fused and the times mean nothing).
+//! -p softbeam-incremental --example two_chain_probe [n] [reps]`. The flags are needed: the
+//! probe does not use the library's run-time dispatch, and without them `mul_add` is not fused
+//! and the times mean nothing. `PROBE_ONLY=one` or `PROBE_ONLY=paired` runs only that kernel
+//! `reps` times, for `valgrind --tool=callgrind`.
 //!
-//! 2026-12-25, AMD EPYC (2 cores, a CI build on the other core), n = 1200, three runs: one
-//! band 15.8-15.9 us (one outlier 22.9), two interleaved 13.7-14.0 us (0.87-0.88 of one), one
-//! band of 600 alone 7.5-8.2 us; later, the other core idle, four runs: 0.92-0.95 (17.4-18.4
-//! against 18.4-19.5 us). Two chains in flight save 5-12%: the kernel is bound by
-//! its instruction throughput, not by the pivot chain's latency, so a two-ended (twisted)
-//! factorisation would not bring it within 2x of the chain floor.
-//!
-//! It also times the step by pairs of pivots (`Chain::step2`: the operations of two single
-//! steps on every entry in the same order, checked bit for bit, but each trailing column
-//! loaded and stored once for both pivots): 0.79-0.83 of the single steps on a quiet machine
-//! (15.1-15.8 against 18.4-19.5 us, four runs, 2026-12-25). Ported into `band::factor_fixed`
-//! (as a loop over pairs before the single step, all five fixed bandwidths) it was slower,
-//! not faster: callgrind of `band_profile 200 200` counted 404 k instructions per
-//! factorisation against 314 k (80-81 M against 63 M for 201 calls; 66 M with only `kd = 8`
-//! instantiated and the maxima left out), 22-24 us against 17 us, so the port was reverted.
-//! Instructions are not what the pairs save: `PROBE_ONLY=one` or `PROBE_ONLY=paired` runs
-//! only that kernel `reps` times (for callgrind), and `valgrind --tool=callgrind` of
-//! `two_chain_probe 1200 200` counts 233 instructions per column for the single steps and 261
-//! for the pairs, which are faster all the same (fewer loads and stores of the trailing
-//! columns). Why the port inside the library is slower (it is as slow compiled with
-//! `target-cpu` flags, and with only `kd = 8` instantiated): callgrind's per-line counts of
-//! a `line-tables-only` release build (`CARGO_PROFILE_RELEASE_DEBUG=line-tables-only`,
-//! `callgrind_annotate --auto=yes`) show its loop over the in-memory columns not unrolled:
-//! about 26 instructions per column and pair of pivots (two 4-wide multiply-adds per half
-//! column, plus index arithmetic and broadcasts on every pass), against 4 per column and
-//! pivot in the library's single-step loop, which LLVM unrolls fully. Two separate loops, one
-//! per pivot, were not unrolled either (85 M instructions). Unrolled by hand (a macro with
-//! the column index a literal, `if d <= KD` folding per bandwidth) it took 73 M, still above
-//! the single steps' 63 M (the fused pair of multiply-adds per entry costs about 16
-//! instructions per column against 2 x 4), and no faster (19.8-28 against 18.6-21.4 us, noisy).
-//! Measured against the library rather than against the
-//! probe's own single steps, the lead is small: the library's `band_profile 200 5000`
-//! factorisation (with the maxima) took 17.0-17.9 us in the same session, the probe's single
-//! steps 18.4-19.5 and its pairs 15.1-15.8, so pairs could save under 10%.
+//! Findings, 2026-12-25, AMD EPYC, 2 cores, `n = 1200`:
+//! - Two chains take 0.87-0.88 of one (13.7-14.0 against 15.8-15.9 us, with a CI build on the
+//!   other core) and 0.92-0.95 with the other core idle (17.4-18.4 against 18.4-19.5 us). So
+//!   the kernel is bound by its throughput, not by the pivot chain's latency, and a twisted
+//!   factorisation would save 5-12%, not the 1.5x issue 13's 2x target needs.
+//! - Pairs take 0.79-0.83 of the probe's single steps (15.1-15.8 against 18.4-19.5 us), with
+//!   fewer loads and stores. Their instruction count depends on how they are compiled in:
+//!   inlined into `main`, callgrind counted 261 against 233 per column; called through a
+//!   function pointer (`PROBE_ONLY`, `two_chain_probe 1200 200`), 221 against 258. The probe's single steps are slower than the library's kernel,
+//!   though (17.0-17.9 us with the maxima, `band_profile 200 5000`, same session), so the lead
+//!   over the library is under 10%.
+//! - Ported into `band::factor_fixed` (a loop over pairs before the single step), the pairs
+//!   were slower: 22-24 against 17 us, and 404 k against 314 k instructions per factorisation
+//!   (callgrind of `band_profile 200 200`: 80-81 M against 63 M for 201 calls). It was as slow
+//!   with `target-cpu` flags and with only `kd = 8` instantiated. Callgrind's per-line counts
+//!   (`CARGO_PROFILE_RELEASE_DEBUG=line-tables-only`, `callgrind_annotate --auto=yes`) show the
+//!   reason: LLVM does not unroll the pair's loop over the in-memory columns. It costs about 26
+//!   instructions per column and pair, against 4 per column and pivot in the single-step loop,
+//!   which is unrolled. Two loops, one per pivot, were not unrolled either (85 M). Unrolled by
+//!   hand (a macro with the column index a literal) it took 73 M, still above 63 M: the fused
+//!   pair of multiply-adds per entry costs about 16 instructions per column against 2 x 4. It
+//!   was no faster (19.8-28 against 18.6-21.4 us, noisy machine). All reverted.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -269,15 +260,19 @@ fn main() {
     let src = band(n);
     let half = band(n / 2);
     if let Ok(only) = std::env::var("PROBE_ONLY") {
+        let kernel: fn(&mut [f64], usize) -> f64 = match only.as_str() {
+            "one" => one,
+            "paired" => paired,
+            other => {
+                eprintln!("PROBE_ONLY = {other:?}: one of \"one\", \"paired\"");
+                std::process::exit(2);
+            }
+        };
         let mut l = src.clone();
         let mut acc = 0.0;
         for _ in 0..reps {
             l.copy_from_slice(&src);
-            acc += if only == "paired" {
-                paired(&mut l, n - KD - 1)
-            } else {
-                one(&mut l, n - KD - 1)
-            };
+            acc += kernel(&mut l, n - KD - 1);
         }
         println!("{acc}");
         return;

@@ -1,8 +1,8 @@
 //! The beam laws against the plane-strain strip on the bonded cantilever under a small tip
 //! load, `L/H = 5, 10, 20, 40`: how fast each law's tip deflection approaches the strip's.
 //!
-//! Issue 10 asked for `(H/L)^2`. That holds where the strip has no boundary layer (between
-//! frictionless platens, `docs/strip.md`), not on a bonded root: the strip's face bonded to the
+//! Issue 10 asked for `(H/L)^2`. That cannot hold on a bonded root (between frictionless
+//! platens there is no such boundary layer; `docs/strip.md`): the strip's face bonded to the
 //! wall (`u = 0`, no Poisson contraction, no warping) stiffens it at *first* order in `H/L`,
 //! like a clamp moved about `0.05 H` into the beam, and no section law contains that term
 //! (docs/theory.md Sec. 14: `v_strip ~ v_elastica (1 - 0.15 H/L + 1.2 (H/L)^2)` at small load,
