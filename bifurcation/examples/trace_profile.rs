@@ -16,6 +16,8 @@
 //! `TARGET=k` sets `ContinuationOptions::target_iterations` (default 5; 2026-12-24 at 5000
 //! elements: 5 -> 2.10, 4 -> 2.22, 3 -> 2.59 Newton iterations per point, as shorter steps
 //! start nearer the round-off floor of the residual);
+//! `PREDICTOR=3` sets `ContinuationOptions::third_order_predictor` (2026-12-25: 1.56 -> 1.36
+//! Newton iterations per point at 200 elements, 2.10 -> 1.70 at 5000);
 //! `SPECIALS=1` prints the special points of the branch after the summary line, and the Newton
 //! iterations per point on the points of the step control and on the special points apart.
 
@@ -69,6 +71,7 @@ fn main() {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(ContinuationOptions::default().target_iterations),
+        third_order_predictor: std::env::var("PREDICTOR").is_ok_and(|v| v == "3"),
         ..Default::default()
     };
     let t0 = Instant::now();

@@ -195,6 +195,19 @@ pub struct ContinuationOptions {
     /// steps of at most `1e-7` converged at the next residual; 1442 -> 982 factorisations.
     #[serde(default = "default_lagged_tangent_step")]
     pub lagged_tangent_step: f64,
+    /// Third-order predictor (PALC): the cubic Hermite extrapolation through the last two
+    /// points and their tangents instead of the second-order Taylor step with the
+    /// difference-quotient curvature (`continuation::palc`, `TaylorTerms`); a step whose
+    /// corrected point lies more than 4 times the predictor's own error estimate from it is
+    /// halved. Off by default. On the 500-point post-buckling trace (pinned, L/H 10) it
+    /// takes 1.56 -> 1.36 Newton iterations per point at 200 elements and 2.10 -> 1.70 at
+    /// 5000 (`trace_profile`, `PREDICTOR=3`), but it moves branch points of very slender
+    /// members: on the pinned elastica at L/H = 1e3 the default lag's branch point moved by
+    /// 4.6e-7 of its load against 1.6e-10 (`tests/lagged_tangents.rs`), because its points,
+    /// accepted after one Newton step of just under `1e-9`, carry a larger error along the
+    /// nearly singular mode than the second-order predictor's two-step points.
+    #[serde(default)]
+    pub third_order_predictor: bool,
 }
 
 impl Default for ContinuationOptions {
@@ -223,6 +236,7 @@ impl Default for ContinuationOptions {
             stop_at_convexity_loss: false,
             localisation_tol: 1e-9,
             max_localisation_iterations: 60,
+            third_order_predictor: false,
             lagged_tangent_step: default_lagged_tangent_step(),
         }
     }

@@ -148,6 +148,11 @@ impl Metric {
     pub fn inner(&self, au: &[f64], ap: f64, bu: &[f64], bp: f64) -> f64 {
         self.wu * dot(au, bu) + self.wp * ap * bp
     }
+    /// `||a - b||_W` between the points `a = (au, ap)` and `b = (bu, bp)`.
+    pub fn distance(&self, au: &[f64], ap: f64, bu: &[f64], bp: f64) -> f64 {
+        let du2: f64 = au.iter().zip(bu).map(|(x, y)| (x - y) * (x - y)).sum();
+        (self.wu * du2 + self.wp * (ap - bp) * (ap - bp)).sqrt()
+    }
     pub fn normalise(&self, t: &mut Tangent) -> Option<()> {
         let n = self.inner(&t.u, t.p, &t.u, t.p).sqrt();
         if !(n.is_finite() && n > 0.0) {
@@ -182,6 +187,12 @@ pub(crate) struct Solved {
     pub st: State,
     pub k: BandMatrix,
     pub factor: Factor,
+    /// The corrected point's distance from the third-order predictor over that predictor's
+    /// error estimate (its distance from the second-order one); `0` when not measured (no
+    /// third-order term) or when the distance is below `MISS_FLOOR` of the step. Above 1
+    /// the expansion no longer converges at this step (the higher-order term made the
+    /// prediction no better), or the corrector left the branch: the step is halved.
+    pub predictor_miss: f64,
 }
 
 /// The point the next step starts from.
@@ -195,10 +206,9 @@ pub(crate) struct Base {
     /// when starting on a branch point).
     pub index: Option<usize>,
     pub convex: bool,
-    /// Curvature `dt/ds` of the branch at the base, orthogonal (in `W`) to `t`, estimated from
-    /// the tangents at the base and at the previous point (`None` at the start of a run):
-    /// the second-order term of the predictor.
-    pub curvature: Option<Tangent>,
+    /// Higher-order terms of the predictor at the base (`None` at the start of a run):
+    /// see [`TaylorTerms`].
+    pub taylor: Option<TaylorTerms>,
     /// `t` and `index` are those of the last Newton iterate before the base, not yet verified
     /// at the base itself ([`ContinuationOptions::lagged_tangent_step`]).
     pub lagged: bool,
@@ -409,7 +419,7 @@ impl<'a> Continuation<'a> {
                 s: 0.0,
                 index: if border { index } else { None },
                 convex,
-                curvature: None,
+                taylor: None,
                 lagged: false,
             },
             ds,
@@ -483,7 +493,7 @@ impl<'a> Continuation<'a> {
     /// Newton starts; the localised points stay those of the tangent predictor.
     pub(crate) fn correct(&mut self, sigma: f64) -> Result<Solved, StepFailure> {
         let mut base = self.base.clone();
-        base.curvature = None;
+        base.taylor = None;
         correct(
             self.disc,
             &self.opts,
@@ -631,7 +641,9 @@ impl<'a> Continuation<'a> {
                         &self.base,
                         &sol.st,
                     );
-                    if (angle > o.max_angle || sep) && ds > o.ds_min {
+                    if (angle > o.max_angle || sep || sol.predictor_miss > MISS_RATIO)
+                        && ds > o.ds_min
+                    {
                         self.rejected += 1;
                         ds = (ds * 0.5).max(o.ds_min);
                         continue;
@@ -696,7 +708,20 @@ impl<'a> Continuation<'a> {
             None if o.detect_convexity_loss => first_non_convex(self.disc, &sol.u).is_none(),
             None => true,
         };
-        let curvature = curvature(&self.metric, &self.base.t, &sol.tangent, ds);
+        let taylor = if o.third_order_predictor {
+            TaylorTerms::estimate(
+                &self.metric,
+                (&self.base.u, self.base.p, &self.base.t),
+                (&sol.u, sol.p, &sol.tangent),
+                ds,
+            )
+        } else {
+            curvature(&self.metric, &self.base.t, &sol.tangent, ds).map(|curvature| TaylorTerms {
+                curvature,
+                jerk: None,
+                lower: None,
+            })
+        };
         self.force_exact = false;
         let pushed = self.pending.len() - pending_before;
         let s_next = self.base.s + ds;
@@ -709,7 +734,7 @@ impl<'a> Continuation<'a> {
                 s: s_next,
                 index: sol.index,
                 convex,
-                curvature,
+                taylor,
                 lagged: sol.lagged,
             },
         );
@@ -871,6 +896,136 @@ pub(crate) fn curvature(metric: &Metric, ta: &Tangent, tb: &Tangent, h: f64) -> 
     (size.is_finite() && size * h <= 0.5).then_some(k)
 }
 
+/// Higher-order terms of the predictor at a point `B` of the branch, from `B` and the previous
+/// point `A` (a step back, both with their unit tangents).
+///
+/// With both end points and tangents, the cubic Hermite interpolant of the branch on
+/// `[s_A, s_B]` (arclength step `h`) gives at `B`
+/// `x'' = 6 (x_A - x_B) / h^2 + (2 t_A + 4 t_B) / h + O(h^2)` and
+/// `x''' = 12 (x_A - x_B) / h^3 + 6 (t_A + t_B) / h^2 + O(h)`
+/// (exact for cubics). The arclength comes from the chord's projection on `t_B`:
+/// `<t_B, x_B - x_A>_W = h - h^3 |x''|^2 / 6 + O(h^4)` (Taylor expansion back from `B`, with
+/// `<t, x''> = 0` and `<t, x'''> = -|x''|^2` for a unit tangent), inverted with the first-order
+/// curvature [`curvature`]. The predictor ([`TaylorTerms::predict`]) then misses the branch
+/// by `O(sigma^4)` against the second-order one's `O(sigma^3)`. Where the Hermite terms are
+/// not usable (`|x''| h > 0.5` or `|x'''| h^2 > 0.5`: the tangent turned too far for the
+/// expansion, e.g. right after a branch switch), the difference-quotient curvature alone is
+/// kept (the second-order predictor); where that fails too, `None` (the tangent predictor).
+#[derive(Debug, Clone)]
+pub(crate) struct TaylorTerms {
+    /// `x'' = dt/ds` at `B`.
+    pub curvature: Tangent,
+    /// `x''' = d^2t/ds^2` at `B`, when the Hermite estimate is usable.
+    pub jerk: Option<Tangent>,
+    /// The difference-quotient curvature, when the Hermite one is used: the second-order
+    /// predictor that estimates the third-order one's error.
+    pub lower: Option<Tangent>,
+}
+
+impl TaylorTerms {
+    /// The second-order terms alone (the difference-quotient curvature), when the third-order
+    /// ones are used.
+    fn lower_order(&self) -> Option<Self> {
+        self.lower.as_ref().map(|c| Self {
+            curvature: c.clone(),
+            jerk: None,
+            lower: None,
+        })
+    }
+
+    /// The terms at `b = (u_B, p_B, t_B)` from `a = (u_A, p_A, t_A)`, one PALC step `ds` back.
+    pub(crate) fn estimate(
+        metric: &Metric,
+        a: (&[f64], f64, &Tangent),
+        b: (&[f64], f64, &Tangent),
+        ds: f64,
+    ) -> Option<Self> {
+        let (ua, pa, ta) = a;
+        let (ub, pb, tb) = b;
+        let first = curvature(metric, ta, tb, ds)?;
+        let size = |t: &Tangent| metric.inner(&t.u, t.p, &t.u, t.p).sqrt();
+        let hermite = || -> Option<(Tangent, Tangent)> {
+            let du: Vec<f64> = ub.iter().zip(ua).map(|(x, y)| x - y).collect();
+            let dp = pb - pa;
+            let proj = metric.inner(&tb.u, tb.p, &du, dp);
+            let k2 = metric.inner(&first.u, first.p, &first.u, first.p);
+            let h = proj * (1.0 + proj * proj * k2 / 6.0);
+            if !(h.is_finite() && h > 0.0) {
+                return None;
+            }
+            let (h1, h2, h3) = (1.0 / h, 1.0 / (h * h), 1.0 / (h * h * h));
+            let second = |d: f64, ta: f64, tb: f64| -6.0 * d * h2 + (2.0 * ta + 4.0 * tb) * h1;
+            let third = |d: f64, ta: f64, tb: f64| -12.0 * d * h3 + 6.0 * (ta + tb) * h2;
+            let kappa = Tangent {
+                u: du
+                    .iter()
+                    .zip(ta.u.iter().zip(&tb.u))
+                    .map(|(&d, (&x, &y))| second(d, x, y))
+                    .collect(),
+                p: second(dp, ta.p, tb.p),
+            };
+            let jerk = Tangent {
+                u: du
+                    .iter()
+                    .zip(ta.u.iter().zip(&tb.u))
+                    .map(|(&d, (&x, &y))| third(d, x, y))
+                    .collect(),
+                p: third(dp, ta.p, tb.p),
+            };
+            let (sk, sj) = (size(&kappa), size(&jerk));
+            (sk.is_finite() && sj.is_finite() && sk * h <= 0.5 && sj * h * h <= 0.5)
+                .then_some((kappa, jerk))
+        };
+        Some(match hermite() {
+            Some((curvature, jerk)) => Self {
+                curvature,
+                jerk: Some(jerk),
+                lower: Some(first),
+            },
+            None => Self {
+                curvature: first,
+                jerk: None,
+                lower: None,
+            },
+        })
+    }
+
+    /// The predictor from `base` for a PALC step `sigma`:
+    /// `x_B + tau t + tau^2 / 2 x'' + tau^3 / 6 x'''` with `tau` the root near `sigma` of
+    /// `<t, x - x_B>_W = sigma` (the PALC hyperplane; three scalar Newton steps on the cubic),
+    /// so that the prediction is the branch's point on the hyperplane to `O(sigma^4)`. With
+    /// the curvature alone (orthogonal to `t`) `tau = sigma` (taken exactly): the
+    /// second-order predictor.
+    pub(crate) fn predict(&self, metric: &Metric, base: &Base, sigma: f64) -> (Vec<f64>, f64) {
+        let t = &base.t;
+        let (c, j) = (&self.curvature, self.jerk.as_ref());
+        let a = metric.inner(&t.u, t.p, &c.u, c.p);
+        let b = j.map_or(0.0, |j| metric.inner(&t.u, t.p, &j.u, j.p));
+        let mut tau = sigma;
+        for _ in 0..if j.is_some() { 3 } else { 0 } {
+            let g = tau + 0.5 * a * tau * tau + b * tau * tau * tau / 6.0 - sigma;
+            let dg = 1.0 + a * tau + 0.5 * b * tau * tau;
+            tau -= g / dg;
+        }
+        if !(tau.is_finite() && (tau - sigma).abs() <= 0.25 * sigma.abs()) {
+            tau = sigma;
+        }
+        let (c1, c2, c3) = (tau, 0.5 * tau * tau, tau * tau * tau / 6.0);
+        let mut u: Vec<f64> = base
+            .u
+            .iter()
+            .zip(t.u.iter().zip(&c.u))
+            .map(|(x, (ti, ci))| x + c1 * ti + c2 * ci)
+            .collect();
+        let mut p = base.p + c1 * t.p + c2 * c.p;
+        if let Some(j) = j {
+            u.iter_mut().zip(&j.u).for_each(|(x, ji)| *x += c3 * ji);
+            p += c3 * j.p;
+        }
+        (u, p)
+    }
+}
+
 /// The bordered tangent at `u` (factor of `K(u, p)` given), oriented along `border`.
 pub(crate) fn bordered_tangent(
     disc: &Discretisation,
@@ -955,6 +1110,17 @@ fn evaluate(
 /// iterations per point (`1e-8`: 1.84); at 200 elements the same 1442 factorisations.
 const CONVERGED_STEP: f64 = 1e-9;
 
+/// Distance between the corrected point and the third-order predictor, relative to the step,
+/// below which the predictor is not judged ([`Solved::predictor_miss`]): there the prediction
+/// missed by less than `1e-3` of the step, harmless whatever the error estimate says (on a
+/// nearly straight branch the estimate is at round-off and the ratio meaningless). Steps
+/// that jump to another branch miss by `O(1)` of the step (0.35 for the cantilever at L/H = 5
+/// under a tip force that jumped the snap-back before this check).
+const MISS_FLOOR: f64 = 1e-3;
+
+/// The [`Solved::predictor_miss`] above which a step is halved.
+const MISS_RATIO: f64 = 4.0;
+
 /// The tangent the corrector holds for its current iterate.
 enum IterateTangent {
     /// Assembled at the iterate.
@@ -1008,23 +1174,31 @@ pub(crate) fn correct(
             base.p + dp,
         )
     } else {
-        let mut u: Vec<f64> = base
-            .u
-            .iter()
-            .zip(&base.t.u)
-            .map(|(a, t)| a + sigma * t)
-            .collect();
-        let mut p = base.p + sigma * base.t.p;
-        if let Some(c) = &base.curvature {
-            let h = 0.5 * sigma * sigma;
-            u.iter_mut().zip(&c.u).for_each(|(x, ci)| *x += h * ci);
-            p += h * c.p;
+        match &base.taylor {
+            Some(terms) => terms.predict(metric, base, sigma),
+            None => (
+                base.u
+                    .iter()
+                    .zip(&base.t.u)
+                    .map(|(a, t)| a + sigma * t)
+                    .collect(),
+                base.p + sigma * base.t.p,
+            ),
         }
-        (u, p)
     };
     if !disc.step_is_continuous(&base.u, &u) {
         return Err(StepFailure::Discontinuous);
     }
+    // The third-order predictor and its error estimate: its distance from the second-order
+    // one (see `Solved::predictor_miss`).
+    let predicted = base
+        .taylor
+        .as_ref()
+        .and_then(|terms| Some((terms.lower_order()?.predict(metric, base, sigma), terms)))
+        .map(|((u2, p2), _)| {
+            let estimate = metric.distance(&u, p, &u2, p2);
+            (u.clone(), p, estimate)
+        });
     let (mut r, k0) = evaluate(disc, &u, p, None, stats).map_err(StepFailure::LawLimit)?;
     let mut k = IterateTangent::Assembled(k0);
     // Storage of a factor no longer needed, for the next factorisation (no allocation, and no
@@ -1048,10 +1222,11 @@ pub(crate) fn correct(
             n_h >= 3 && rn <= 1e-14 * kr.max_abs() * norm_inf(&u) && rn > 0.25 * history[n_h - 2];
         // After a full step of at most `CONVERGED_STEP` of the state: converged only where
         // Newton's criterion (`|R_i| <= tol + 64 eps (|K||u|)_i` for every entry) holds; it was
-        // `rn <= 1e3 tol`.
-        let floor = stagnated
+        // `rn <= 1e3 tol`. (Tested only when the residual test fails: `|K| |u|` costs a pass
+        // over `K`.)
+        let done = rn <= tol
+            || stagnated
             || (last_step <= CONVERGED_STEP && criterion(&r, Some(kr), &u, tol, true).holds());
-        let done = rn <= tol || floor;
         // A converged iterate on a lagged factorisation keeps it when it shows no event
         // against the base: its tangent (from the last iteration's `b = K^{-1} R_p`, at the
         // previous iterate's `R_p`: the same for dead loads, within the lag for the end
@@ -1098,6 +1273,14 @@ pub(crate) fn correct(
                     disc.stability_index(&factor),
                 ),
             };
+            let predictor_miss = predicted.as_ref().map_or(0.0, |(up, pp, estimate)| {
+                let d = metric.distance(&u, p, up, *pp);
+                if d > MISS_FLOOR * sigma.abs() {
+                    d / estimate.max(1e-300)
+                } else {
+                    0.0
+                }
+            });
             return Ok(Solved {
                 st: State {
                     u,
@@ -1112,6 +1295,7 @@ pub(crate) fn correct(
                 },
                 k: kc,
                 factor,
+                predictor_miss,
             });
         }
         if it == opts.max_corrector_iterations
