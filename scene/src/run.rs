@@ -676,7 +676,10 @@ impl Plan {
     /// The library's step defaults, with `analysis.max_step` (if given) as the largest step and
     /// a first step no larger than it.
     fn step_bounds(&self) -> ContinuationOptions {
-        let d = ContinuationOptions::default();
+        let d = ContinuationOptions {
+            third_order_predictor: self.third_order_predictor,
+            ..ContinuationOptions::default()
+        };
         match self.max_step {
             Some(m) => ContinuationOptions {
                 ds_max: m,

@@ -277,6 +277,12 @@ pub struct AnalysisSpec {
     /// `softbeam_bifurcation::continuation`, default 1); smaller values give more points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_step: Option<f64>,
+    /// Path / post-buckling: order of the continuation predictor, 2 (default: the
+    /// second-order Taylor step) or 3 (the cubic Hermite extrapolation,
+    /// `ContinuationOptions::third_order_predictor`: fewer Newton iterations per point,
+    /// less robust branch points for very slender members).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub predictor: Option<i64>,
     /// Relative tolerance `T` in `(0, 1)`: `softbeam run` / `trace` / `sweep` and
     /// [`SceneFile::run`] then compute the scene with the cheapest law and resolution meeting
     /// it ([`crate::choose`]; [`SceneFile::run_with_choice`] also returns the choice and its
@@ -382,6 +388,7 @@ fn schema(path: &str) -> Option<&'static [&'static str]> {
             "max_end_deflection",
             "branch",
             "max_step",
+            "predictor",
             "tolerance",
         ],
         "resolution" => &[
@@ -704,6 +711,8 @@ pub struct Plan {
     pub units: Option<Units>,
     /// Largest continuation step of a path (`None`: the library default).
     pub max_step: Option<f64>,
+    /// Third-order continuation predictor (`analysis.predictor = 3`).
+    pub third_order_predictor: bool,
     /// A plane-strain scene of quadrilaterals without `resolution.thickness_elements`: its
     /// critical analysis refines across the thickness past the spurious onset, as
     /// `softbeam critical` does (an explicit count means exactly that mesh).
@@ -1256,6 +1265,11 @@ impl SceneFile {
             Some(v) if v.is_finite() && (1e-6..=1e3).contains(&v) => Some(v),
             Some(v) => return Err(invalid("analysis.max_step", v, "must be in [1e-6, 1e3]")),
         };
+        let third_order_predictor = match a.predictor {
+            None | Some(2) => false,
+            Some(3) => true,
+            Some(v) => return Err(invalid("analysis.predictor", v, "must be 2 or 3")),
+        };
         if let Some(t) = a.tolerance {
             if !(t.is_finite() && t > 0.0 && t < 1.0) {
                 return Err(invalid(
@@ -1296,6 +1310,7 @@ impl SceneFile {
                 )?;
                 only("branch", a.branch.is_some(), "post-buckling")?;
                 only("max_step", a.max_step.is_some(), "path or post-buckling")?;
+                only("predictor", a.predictor.is_some(), "path or post-buckling")?;
                 let count = int_in("analysis.count", a.count.unwrap_or(1), 1, 100)? as u32;
                 let method = match a.method.as_deref().map(|m| m.trim().to_ascii_lowercase()) {
                     None => None,
@@ -1430,6 +1445,7 @@ impl SceneFile {
             distributed,
             units,
             max_step,
+            third_order_predictor,
             refine_thickness,
         })
     }

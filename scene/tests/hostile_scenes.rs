@@ -74,6 +74,7 @@ const KEYS: &[&str] = &[
     "analysis.max_end_deflection",
     "analysis.branch",
     "analysis.max_step",
+    "analysis.predictor",
     "analysis.tolerance",
     "resolution.elements",
     "resolution.thickness_elements",

@@ -96,3 +96,44 @@ fn max_step_out_of_range_is_refused_naming_the_key() {
         assert!(e.to_string().contains("analysis.max_step"), "{bad}: {e}");
     }
 }
+
+/// `analysis.predictor = 3` (the third-order predictor of the library's continuation): the
+/// same end state as the default second-order predictor, on the monitor bound localised to
+/// ~1e-9 (the same tolerance as above).
+#[test]
+fn the_third_order_predictor_ends_where_the_default_does() {
+    let second = path("");
+    let third = path("predictor = 3");
+    let (a, b) = (
+        second.records.last().unwrap(),
+        third.records.last().unwrap(),
+    );
+    assert!(
+        (a.load - b.load).abs() < 1e-8 * a.load,
+        "{} vs {}",
+        a.load,
+        b.load
+    );
+    assert!((a.mid_deflection - b.mid_deflection).abs() < 1e-8);
+    assert_eq!(path("predictor = 2").records.len(), second.records.len());
+}
+
+#[test]
+fn a_predictor_order_other_than_2_or_3_names_the_key() {
+    for (extra, kind) in [
+        ("predictor = 4", "post-buckling"),
+        ("predictor = 3", "critical"),
+    ] {
+        let text = scene(extra).replace("kind = \"post-buckling\"", &format!("kind = \"{kind}\""));
+        let text = if kind == "critical" {
+            text.replace("max_end_rotation = 1.0\nmax_points = 2000\n", "")
+        } else {
+            text
+        };
+        let err = match SceneFile::from_toml(&text) {
+            Err(e) => e.to_string(),
+            Ok(f) => f.run().map(|_| ()).expect_err(extra).to_string(),
+        };
+        assert!(err.contains("analysis.predictor"), "{kind}: {err}");
+    }
+}

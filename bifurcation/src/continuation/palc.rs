@@ -19,6 +19,14 @@
 //! special points, use the tangent predictor `x_A + ds t_A`. The predictor misses the branch
 //! by `O(ds^3)` instead of `O(ds^2)`, which saves Newton iterations at the same step.
 //!
+//! With [`ContinuationOptions::third_order_predictor`] the predictor is instead the cubic
+//! Hermite extrapolation through the last two points and their tangents (`TaylorTerms`):
+//! `x_A + tau t_A + tau^2 / 2 x''_A + tau^3 / 6 x'''_A`, `tau` chosen so that it lies on the
+//! PALC hyperplane; it misses the branch by `O(ds^4)`. Its distance from the second-order
+//! prediction estimates its own error, and a step whose corrected point lies more than 4
+//! times that estimate from the prediction (and more than `1e-3 ds`) is halved: the
+//! expansion no longer holds at that step, or the corrector went to another branch.
+//!
 //! ## Corrector
 //! From the predictor, Newton solves
 //! `R(u, p) = 0`, `N(u, p) = <t_A, x - x_A>_W - ds = 0`
