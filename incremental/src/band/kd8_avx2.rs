@@ -1,0 +1,162 @@
+//! The column loop of the banded `LDL^T` for the half-bandwidth 8 (the quadratic Timoshenko
+//! element's band: 3 unknowns per node, two elements' coupling) in explicit AVX2 + FMA.
+//!
+//! The same algorithm, the same operations on every entry in the same order, as
+//! `factor_fixed::<8, 16, Fused>` (the compiler's version of the loop, bit for bit up to the
+//! sign of zero entries; `tests::avx2_kd8_kernel_is_the_portable_loop_bit_for_bit`). What
+//! differs is what the compiler did not do:
+//! - The multiplier column `c = D_j L_{., j}` (rows `j + 1 ..= j + 8`) lives in two 4-lane
+//!   registers, and its windows shifted by `s = 1 ..= 7` rows, which the update of column
+//!   `j + 1 + s` multiplies, are built from them by six in-register shuffles per column
+//!   (`permute2f128` / `shuffle_pd`), where the compiled loop stored `c` on the stack and
+//!   reloaded it at every offset (loads that straddle two earlier stores, which the CPU cannot
+//!   forward).
+//! - Windows whose upper half is the zero padding past row `j + 8` (columns `j + 5 ..= j + 8`)
+//!   update only their lower 4 entries: the upper 4 would receive `x - 0 L = x`.
+//!
+//! Cost per column: two 4-lane divisions, 14 fused multiply-adds (8 of them 4-lane updates in
+//! memory), 8 loads and 8 stores of the trailing columns, the maxima of the entering column.
+
+use super::{check_pivot, copy_into, raise_maxima, BandError};
+use std::arch::x86_64::{
+    __m256d, _mm256_cvtsd_f64, _mm256_div_pd, _mm256_fnmadd_pd, _mm256_loadu_pd,
+    _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setzero_pd,
+    _mm256_shuffle_pd, _mm256_storeu_pd,
+};
+
+/// Lane `L` of `v` in all four lanes.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn splat<const L: i32>(v: __m256d) -> __m256d {
+    _mm256_permute4x64_pd::<L>(v)
+}
+
+/// `factor_fixed::<8, 16, Fused>` (see there for the contract: the band `src`, `n` columns,
+/// the pivot growth raised in `max_ratio`, the factor in `storage`'s vector; `None` when
+/// `n < 10`).
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::type_complexity)]
+pub(super) unsafe fn factor(
+    src: &[f64],
+    n: usize,
+    max_ratio: &mut f64,
+    storage: &mut Option<Vec<f64>>,
+) -> Result<Option<(Vec<f64>, Vec<f64>, usize)>, BandError> {
+    const KD: usize = 8;
+    const W: usize = KD + 1;
+    if n < KD + 2 {
+        return Ok(None);
+    }
+    assert_eq!(src.len(), n * W, "band storage");
+    let cols = n - KD - 1;
+    let mut l = copy_into(storage, src);
+    let mut m = vec![0.0f64; n + W];
+    for k in 0..=KD {
+        raise_maxima::<KD>(src, &mut m, k);
+    }
+    let lp = l.as_mut_ptr();
+    // Every access below is inside `l[..(cols + 2) W]` = `l[..(n + 1 - KD) W]` (the last is
+    // column `j + 8`'s entries `0..8` at step `j = cols - 1`, ending at `(n - 1) W + 8`).
+    // SAFETY (all `unsafe` blocks): `l.len() = n W` and the offsets are within that bound.
+    let z = _mm256_setzero_pd();
+    let mut dj = l[0];
+    // c = D_j L_{., j}: rows j+1..=j+4 and j+5..=j+8.
+    let (mut ca, mut cb) = unsafe { (_mm256_loadu_pd(lp.add(1)), _mm256_loadu_pd(lp.add(5))) };
+    // Column j + 1 (offsets 0, 1..=4, 5..=8), in registers.
+    let mut nx0 = l[W];
+    let (mut nx1, mut nx2) = unsafe {
+        (
+            _mm256_loadu_pd(lp.add(W + 1)),
+            _mm256_loadu_pd(lp.add(W + 5)),
+        )
+    };
+    for j in 0..cols {
+        check_pivot(j, n, dj)?;
+        let base = unsafe { lp.add(j * W) };
+        let vd = _mm256_set1_pd(dj);
+        let la = _mm256_div_pd(ca, vd);
+        let lb = _mm256_div_pd(cb, vd);
+        unsafe {
+            *base = dj;
+            _mm256_storeu_pd(base.add(1), la);
+            _mm256_storeu_pd(base.add(5), lb);
+        }
+        // The windows c[s..s + 4] (zero past row j + 8).
+        let c2 = _mm256_permute2f128_pd::<0x21>(ca, cb);
+        let c6 = _mm256_permute2f128_pd::<0x21>(cb, z);
+        let c1 = _mm256_shuffle_pd::<0b0101>(ca, c2);
+        let c5 = _mm256_shuffle_pd::<0b0101>(cb, c6);
+        let c3 = _mm256_shuffle_pd::<0b0101>(c2, cb);
+        let c7 = _mm256_shuffle_pd::<0b0101>(c6, z);
+        // Column j + 1, in registers: D_{j+1} on the pivot chain.
+        let l0 = _mm256_cvtsd_f64(la);
+        let dn = (-_mm256_cvtsd_f64(ca)).mul_add(l0, nx0);
+        let v0 = _mm256_set1_pd(l0);
+        let cna = _mm256_fnmadd_pd(c1, v0, nx1);
+        let cnb = _mm256_fnmadd_pd(c5, v0, nx2);
+        // Column j + 2 from memory into registers (the next step's column j + 1), read at
+        // offsets 1..=8 so that it needs no shift: its entries r take c[r + 1].
+        let v1 = splat::<0x55>(la);
+        let col2 = unsafe { base.add(2 * W) };
+        let nn0 = (-_mm256_cvtsd_f64(c1)).mul_add(_mm256_cvtsd_f64(v1), unsafe { *col2 });
+        let (nn1, nn2) = unsafe {
+            (
+                _mm256_fnmadd_pd(c2, v1, _mm256_loadu_pd(col2.add(1))),
+                _mm256_fnmadd_pd(c6, v1, _mm256_loadu_pd(col2.add(5))),
+            )
+        };
+        // Columns j + 3 ..= j + 8 in memory: column j + d takes c[d - 1 ..] and L_{j+d, j}.
+        unsafe {
+            let col = base.add(3 * W);
+            let v = splat::<0xAA>(la);
+            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c2, v, _mm256_loadu_pd(col)));
+            _mm256_storeu_pd(
+                col.add(4),
+                _mm256_fnmadd_pd(c6, v, _mm256_loadu_pd(col.add(4))),
+            );
+            let col = base.add(4 * W);
+            let v = splat::<0xFF>(la);
+            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c3, v, _mm256_loadu_pd(col)));
+            _mm256_storeu_pd(
+                col.add(4),
+                _mm256_fnmadd_pd(c7, v, _mm256_loadu_pd(col.add(4))),
+            );
+            let col = base.add(5 * W);
+            let v = splat::<0x00>(lb);
+            _mm256_storeu_pd(col, _mm256_fnmadd_pd(cb, v, _mm256_loadu_pd(col)));
+            let col = base.add(6 * W);
+            let v = splat::<0x55>(lb);
+            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c5, v, _mm256_loadu_pd(col)));
+            let col = base.add(7 * W);
+            let v = splat::<0xAA>(lb);
+            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c6, v, _mm256_loadu_pd(col)));
+            let col = base.add(8 * W);
+            let v = splat::<0xFF>(lb);
+            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c7, v, _mm256_loadu_pd(col)));
+        }
+        dj = dn;
+        (ca, cb) = (cna, cnb);
+        (nx0, nx1, nx2) = (nn0, nn1, nn2);
+        raise_maxima::<KD>(src, &mut m, j + KD + 1);
+    }
+    let mut tail = [0.0f64; 2 * W];
+    tail[0] = dj;
+    unsafe {
+        _mm256_storeu_pd(tail.as_mut_ptr().add(1), ca);
+        _mm256_storeu_pd(tail.as_mut_ptr().add(5), cb);
+        tail[W] = nx0;
+        _mm256_storeu_pd(tail.as_mut_ptr().add(W + 1), nx1);
+        _mm256_storeu_pd(tail.as_mut_ptr().add(W + 5), nx2);
+    }
+    l[cols * W..(cols + 2) * W].copy_from_slice(&tail);
+    let mut ratio = *max_ratio;
+    for (mj, dcol) in m[..cols].iter().zip(l.chunks_exact(W)) {
+        ratio = ratio.max(mj / dcol[0].abs());
+    }
+    *max_ratio = ratio;
+    m.truncate(n);
+    Ok(Some((l, m, cols)))
+}
