@@ -230,7 +230,20 @@ impl BandMatrix {
     /// The band part's contributions of columns `start..end` to `y += K x`, in
     /// [`Self::band_mul_vec`]'s order: `start` a multiple of [`MUL_VEC_ROWS`] (the groups of
     /// columns start at 0), so that consecutive ranges give the operations of one pass.
+    /// Compiled for AVX2 where the CPU has it ([`dispatch`]; separate multiplies and adds, as
+    /// elsewhere: the same operations, bit for bit).
     fn band_mul_columns(&self, x: &[f64], y: &mut [f64], start: usize, end: usize) {
+        dispatch(MulColumnsOp {
+            k: self,
+            x,
+            y,
+            range: (start, end),
+        })
+    }
+
+    /// [`Self::band_mul_columns`] in the caller's instruction set.
+    #[inline(always)]
+    fn band_mul_columns_with(&self, x: &[f64], y: &mut [f64], start: usize, end: usize) {
         const R: usize = MUL_VEC_ROWS;
         debug_assert_eq!(start % R, 0, "column ranges start at a group");
         let (n, kd, w) = (self.n, self.kd, self.kd + 1);
@@ -648,6 +661,22 @@ fn dispatch<Op: KernelOp>(op: Op) -> Op::Output {
         );
     }
     op.run::<Separate>()
+}
+
+struct MulColumnsOp<'a> {
+    k: &'a BandMatrix,
+    x: &'a [f64],
+    y: &'a mut [f64],
+    range: (usize, usize),
+}
+
+impl KernelOp for MulColumnsOp<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<M: Madd>(self) {
+        self.k
+            .band_mul_columns_with(self.x, self.y, self.range.0, self.range.1)
+    }
 }
 
 struct LdltOp<'a>(&'a BandMatrix, Option<Vec<f64>>);
@@ -1553,6 +1582,26 @@ mod tests {
     /// row/column maxima, factored-column count and pivot growth, compared with `==` (bit for
     /// bit but for the sign of zeros), on definite, indefinite and nearly singular bands, and
     /// the same error on a zero pivot. (Skipped on CPUs without AVX2 and FMA.)
+    /// `K x` compiled for AVX2 (`band_mul_columns`, dispatched) against the same loop in the
+    /// tests' baseline instruction set: equal bit for bit (no fused multiply-adds either way),
+    /// for narrow bands (the row groups of `MUL_VEC_MIN_KD` and wider, and the column loop).
+    #[test]
+    fn dispatched_band_product_is_the_portable_one_bit_for_bit() {
+        let mut rng = Rng(0x4b58_2026_1225_0001);
+        for (n, kd) in [(7usize, 2usize), (100, 8), (333, 40), (600, 139)] {
+            let k = random_band(n, kd, false, 0.0, &mut rng);
+            let x: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+            let mut y1 = vec![0.0; n];
+            let mut y2 = vec![0.0; n];
+            k.band_mul_columns(&x, &mut y1, 0, n);
+            k.band_mul_columns_with(&x, &mut y2, 0, n);
+            assert!(
+                y1.iter().zip(&y2).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "n {n} kd {kd}"
+            );
+        }
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx2_kd8_kernel_is_the_portable_loop_bit_for_bit() {
