@@ -197,9 +197,10 @@ pub(crate) struct Solved {
     pub factor: Factor,
     /// The corrected point's distance from the third-order predictor over that predictor's
     /// error estimate (its distance from the second-order one); `0` when not measured (no
-    /// third-order term) or when the distance is below `MISS_FLOOR` of the step. Above 1
-    /// the expansion no longer converges at this step (the higher-order term made the
-    /// prediction no better), or the corrector left the branch: the step is halved.
+    /// third-order term) or when the distance is below `MISS_FLOOR` of the step. Above 1 the
+    /// higher-order term made the prediction no better (the expansion no longer converges at
+    /// this step); above `MISS_RATIO` the step is halved (it, or the corrector, left the
+    /// branch).
     pub predictor_miss: f64,
 }
 
@@ -1202,10 +1203,10 @@ pub(crate) fn correct(
     let predicted = base
         .taylor
         .as_ref()
-        .and_then(|terms| Some((terms.lower_order()?.predict(metric, base, sigma), terms)))
-        .map(|((u2, p2), _)| {
-            let estimate = metric.distance(&u, p, &u2, p2);
-            (u.clone(), p, estimate)
+        .and_then(TaylorTerms::lower_order)
+        .map(|second| {
+            let (u2, p2) = second.predict(metric, base, sigma);
+            (u.clone(), p, metric.distance(&u, p, &u2, p2))
         });
     let (mut r, k0) = evaluate(disc, &u, p, None, stats).map_err(StepFailure::LawLimit)?;
     let mut k = IterateTangent::Assembled(k0);

@@ -58,9 +58,9 @@ pub(super) unsafe fn factor(
         raise_maxima::<KD>(src, &mut m, k);
     }
     let lp = l.as_mut_ptr();
-    // Every access below is inside `l[..(cols + 2) W]` = `l[..(n + 1 - KD) W]` (the last is
-    // column `j + 8`'s entries `0..8` at step `j = cols - 1`, ending at `(n - 1) W + 8`).
-    // SAFETY (all `unsafe` blocks): `l.len() = n W` and the offsets are within that bound.
+    // SAFETY (all `unsafe` blocks): `l.len() = n W` (asserted on `src`), and every access is
+    // inside it: the farthest is entry 3 of column `j + 8` at the last step `j = n - 10`,
+    // offset `(n - 2) W + 3`.
     let z = _mm256_setzero_pd();
     let mut dj = l[0];
     // c = D_j L_{., j}: rows j+1..=j+4 and j+5..=j+8.
