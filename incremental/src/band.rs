@@ -391,10 +391,11 @@ impl BandMatrix {
     /// compiled for that instruction set and every `K_ik -= K_ij L_kj` is one fused
     /// multiply-add (one rounding); elsewhere it is a multiply and a subtraction, and the
     /// factor is bit-for-bit the one of the plain column loop. Both orders apply the updates
-    /// of each entry in increasing `j`; the two factors differ by round-off. There `kd = 8`
-    /// (the quadratic Timoshenko element's band) runs an explicit AVX2 loop (`kd8_avx2`:
-    /// the multiplier windows built by register shuffles, not reloaded from the stack; about
-    /// half the compiled loop's time), bit for bit the compiled loop's factor.
+    /// of each entry in increasing `j`; the two factors differ by round-off. There `kd = 7`
+    /// and `8` (the unshearable laws' Hermite band, the quadratic Timoshenko element's) run
+    /// an explicit AVX2 loop (`narrow_avx2`: the multiplier windows built by register
+    /// shuffles, not reloaded from the stack; about half the compiled loop's time), bit for
+    /// bit the compiled loop's factor.
     ///
     /// A bordered band ([`Self::zeros_bordered`], `K = [A B; B^T C]`) factors its band `A`
     /// so, then `Z = A^-1 B` and the `LDL^T` of the Schur complement `S = C - B^T Z`; its
@@ -507,8 +508,8 @@ impl BandMatrix {
         let st = &mut storage;
         let fixed = match kd {
             5 => factor_fixed::<5, 10, M>(&self.data, n, &mut max_ratio, st)?,
-            7 => factor_fixed::<7, 14, M>(&self.data, n, &mut max_ratio, st)?,
-            8 => factor_kd8::<M>(&self.data, n, &mut max_ratio, st)?,
+            7 => factor_avx2::<7, 14, M>(&self.data, n, &mut max_ratio, st)?,
+            8 => factor_avx2::<8, 16, M>(&self.data, n, &mut max_ratio, st)?,
             11 => factor_fixed::<11, 22, M>(&self.data, n, &mut max_ratio, st)?,
             14 => factor_fixed::<14, 28, M>(&self.data, n, &mut max_ratio, st)?,
             _ => None,
@@ -1020,11 +1021,11 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
     Ok(Some((l, m, cols)))
 }
 
-/// [`factor_fixed`] for `KD = 8`: with [`Fused`] on a CPU with AVX2 and FMA, the explicit
-/// AVX2 loop of [`kd8_avx2`] (the same operations, bit for bit up to the sign of zeros).
+/// [`factor_fixed`] for `KD = 7, 8`: with [`Fused`] on a CPU with AVX2 and FMA, the explicit
+/// AVX2 loop of [`narrow_avx2`] (the same operations, bit for bit up to the sign of zeros).
 #[allow(clippy::type_complexity)]
 #[inline(always)]
-fn factor_kd8<M: Madd>(
+fn factor_avx2<const KD: usize, const P: usize, M: Madd>(
     src: &[f64],
     n: usize,
     max_ratio: &mut f64,
@@ -1036,13 +1037,13 @@ fn factor_kd8<M: Madd>(
         && std::arch::is_x86_feature_detected!("fma")
     {
         // SAFETY: the CPU has AVX2 and FMA (detected above).
-        return unsafe { kd8_avx2::factor(src, n, max_ratio, storage) };
+        return unsafe { narrow_avx2::factor::<KD>(src, n, max_ratio, storage) };
     }
-    factor_fixed::<8, 16, M>(src, n, max_ratio, storage)
+    factor_fixed::<KD, P, M>(src, n, max_ratio, storage)
 }
 
 #[cfg(target_arch = "x86_64")]
-mod kd8_avx2;
+mod narrow_avx2;
 
 /// Raises the maxima `m` of the rows of column `k` of the band `src` (half-bandwidth `KD`)
 /// and of the column itself, as [`BandMatrix::row_col_max_abs`] does (a comparison instead of
@@ -1577,7 +1578,7 @@ mod tests {
     /// multipliers and again in the later pivots, hence `g^2`, with a margin of ~100 for the
     /// `<= kd + 1` terms per entry. Random SPD and indefinite matrices, and indefinite ones
     /// with a tiny pivot (`1e-6 .. 1e-9` of the entries) whose sign must come out right.
-    /// The explicit AVX2 loop for `kd = 8` (`kd8_avx2`) against the compiled portable loop
+    /// The explicit AVX2 loop for `kd = 8` (`narrow_avx2`) against the compiled portable loop
     /// `factor_fixed::<8, 16, Fused>` it replaces on AVX2 + FMA CPUs: the same factor entries,
     /// row/column maxima, factored-column count and pivot growth, compared with `==` (bit for
     /// bit but for the sign of zeros), on definite, indefinite and nearly singular bands, and
@@ -1604,7 +1605,7 @@ mod tests {
 
     #[cfg(target_arch = "x86_64")]
     #[test]
-    fn avx2_kd8_kernel_is_the_portable_loop_bit_for_bit() {
+    fn avx2_kd7_kd8_kernels_are_the_portable_loop_bit_for_bit() {
         if !(std::arch::is_x86_feature_detected!("avx2")
             && std::arch::is_x86_feature_detected!("fma"))
         {
@@ -1612,49 +1613,61 @@ mod tests {
         }
         let mut rng = Rng(0x0808_2026_1225_abcd);
         let mut compared = 0;
-        for n in [1usize, 9, 10, 11, 12, 17, 40, 333] {
+        for (kd, n) in [7usize, 8]
+            .into_iter()
+            .flat_map(|kd| [1usize, 8, 9, 10, 11, 12, 17, 40, 333].map(|n| (kd, n)))
+        {
             let mut cases = vec![
-                random_band(n, 8, true, 0.1, &mut rng),
-                random_band(n, 8, false, 0.0, &mut rng),
-                random_band(n, 8, true, -2.0, &mut rng),
+                random_band(n, kd, true, 0.1, &mut rng),
+                random_band(n, kd, false, 0.0, &mut rng),
+                random_band(n, kd, true, -2.0, &mut rng),
             ];
             if n > 10 {
                 for delta in [1e-9, -1e-9] {
                     let p = 1 + (rng.next().abs() * (n - 3) as f64) as usize;
-                    cases.push(tiny_pivot_band(n, 8, p, delta, &mut rng));
+                    cases.push(tiny_pivot_band(n, kd, p, delta, &mut rng));
                 }
                 // A zero pivot (the first column zeroed).
-                let mut z = random_band(n, 8, true, 0.1, &mut rng);
-                z.data[..9].fill(0.0);
+                let mut z = random_band(n, kd, true, 0.1, &mut rng);
+                z.data[..kd + 1].fill(0.0);
                 cases.push(z);
             }
             for k in &cases {
-                if k.kd() != 8 {
+                if k.kd() != kd {
                     continue;
                 }
                 let (mut r1, mut r2) = (0.5, 0.5);
-                let a = factor_fixed::<8, 16, Fused>(&k.data, n, &mut r1, &mut None);
-                // SAFETY: AVX2 and FMA detected above.
-                let b = unsafe { kd8_avx2::factor(&k.data, n, &mut r2, &mut None) };
+                // SAFETY (both kernels' calls): AVX2 and FMA detected above.
+                let (a, b) = if kd == 7 {
+                    (
+                        factor_fixed::<7, 14, Fused>(&k.data, n, &mut r1, &mut None),
+                        unsafe { narrow_avx2::factor::<7>(&k.data, n, &mut r2, &mut None) },
+                    )
+                } else {
+                    (
+                        factor_fixed::<8, 16, Fused>(&k.data, n, &mut r1, &mut None),
+                        unsafe { narrow_avx2::factor::<8>(&k.data, n, &mut r2, &mut None) },
+                    )
+                };
                 match (a, b) {
                     (Ok(Some((la, ma, ca))), Ok(Some((lb, mb, cb)))) => {
-                        assert_eq!(ca, cb, "n {n}");
-                        assert!(la == lb, "n {n}: factors differ");
-                        assert!(ma == mb, "n {n}: maxima differ");
-                        assert_eq!(r1.to_bits(), r2.to_bits(), "n {n}: pivot growth");
+                        assert_eq!(ca, cb, "kd {kd} n {n}");
+                        assert!(la == lb, "kd {kd} n {n}: factors differ");
+                        assert!(ma == mb, "kd {kd} n {n}: maxima differ");
+                        assert_eq!(r1.to_bits(), r2.to_bits(), "kd {kd} n {n}: pivot growth");
                         compared += 1;
                     }
-                    (Ok(None), Ok(None)) => assert!(n < 10),
-                    (Err(e1), Err(e2)) => assert_eq!(e1, e2, "n {n}"),
+                    (Ok(None), Ok(None)) => assert!(n < kd + 2),
+                    (Err(e1), Err(e2)) => assert_eq!(e1, e2, "kd {kd} n {n}"),
                     (a, b) => panic!(
-                        "n {n}: {:?} vs {:?}",
+                        "kd {kd} n {n}: {:?} vs {:?}",
                         a.map(|x| x.is_some()),
                         b.map(|x| x.is_some())
                     ),
                 }
             }
         }
-        assert!(compared >= 15, "{compared}");
+        assert!(compared >= 30, "{compared}");
     }
 
     #[test]

@@ -1,10 +1,11 @@
-//! The column loop of the banded `LDL^T` for the half-bandwidth 8 (the quadratic Timoshenko
-//! element's band: 3 unknowns per node, two elements' coupling) in explicit AVX2 + FMA.
+//! The column loop of the banded `LDL^T` for the half-bandwidths 7 and 8 (the Hermite
+//! elements' band of the unshearable laws, and the quadratic Timoshenko element's: 3 unknowns
+//! per node, two elements' coupling) in explicit AVX2 + FMA.
 //!
 //! The same algorithm, the same operations on every entry in the same order, as
-//! `factor_fixed::<8, 16, Fused>` (the compiler's version of the loop, bit for bit up to the
-//! sign of zero entries; `tests::avx2_kd8_kernel_is_the_portable_loop_bit_for_bit`). What
-//! differs is what the compiler did not do:
+//! `factor_fixed::<KD, 2 KD, Fused>` (the compiler's version of the loop, bit for bit up to
+//! the sign of zero entries; `tests::avx2_kd7_kd8_kernels_are_the_portable_loop_bit_for_bit`).
+//! What differs is what the compiler did not do:
 //! - The multiplier column `c = D_j L_{., j}` (rows `j + 1 ..= j + 8`) lives in two 4-lane
 //!   registers, and its windows shifted by `s = 1 ..= 7` rows, which the update of column
 //!   `j + 1 + s` multiplies, are built from them by six in-register shuffles per column
@@ -14,12 +15,12 @@
 //! - Windows whose upper half is the zero padding past row `j + 8` (columns `j + 5 ..= j + 8`)
 //!   update only their lower 4 entries: the upper 4 would receive `x - 0 L = x`.
 //!
-//! Cost per column: two 4-lane divisions, 14 fused multiply-adds (8 of them 4-lane updates in
+//! Cost per column (`KD = 8`): two 4-lane divisions, 14 fused multiply-adds (8 of them 4-lane updates in
 //! memory), 8 loads and 8 stores of the trailing columns, the maxima of the entering column.
 
 use super::{check_pivot, copy_into, raise_maxima, BandError};
 use std::arch::x86_64::{
-    __m256d, _mm256_cvtsd_f64, _mm256_div_pd, _mm256_fnmadd_pd, _mm256_loadu_pd,
+    __m256d, _mm256_blend_pd, _mm256_cvtsd_f64, _mm256_div_pd, _mm256_fnmadd_pd, _mm256_loadu_pd,
     _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setzero_pd,
     _mm256_shuffle_pd, _mm256_storeu_pd,
 };
@@ -31,51 +32,71 @@ fn splat<const L: i32>(v: __m256d) -> __m256d {
     _mm256_permute4x64_pd::<L>(v)
 }
 
-/// `factor_fixed::<8, 16, Fused>` (see there for the contract: the band `src`, `n` columns,
-/// the pivot growth raised in `max_ratio`, the factor in `storage`'s vector; `None` when
-/// `n < 10`).
+/// `v` with lane 3 zeroed where `KD = 7` (the multiplier column's padding past row
+/// `j + 7`); `v` itself where `KD = 8`.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn padded<const KD: usize>(v: __m256d) -> __m256d {
+    if KD == 7 {
+        _mm256_blend_pd::<0b1000>(v, _mm256_setzero_pd())
+    } else {
+        v
+    }
+}
+
+/// `factor_fixed::<KD, 2 KD, Fused>` for `KD = 7` or `8` (see there for the contract: the
+/// band `src`, `n` columns, the pivot growth raised in `max_ratio`, the factor in
+/// `storage`'s vector; `None` when `n < KD + 2`). For `KD = 7` (the Hermite elements' band)
+/// the multiplier column's eighth lane is the zero padding, column `j + 8` does not exist,
+/// and the stores of `L_{., j}` write a zero over column `j + 1`'s diagonal, which the next
+/// step overwrites with `D_{j+1}` (column `j + 1` is carried in registers).
 ///
 /// # Safety
 /// The CPU must have AVX2 and FMA.
 #[target_feature(enable = "avx2,fma")]
 #[allow(clippy::type_complexity)]
-pub(super) unsafe fn factor(
+pub(super) unsafe fn factor<const KD: usize>(
     src: &[f64],
     n: usize,
     max_ratio: &mut f64,
     storage: &mut Option<Vec<f64>>,
 ) -> Result<Option<(Vec<f64>, Vec<f64>, usize)>, BandError> {
-    const KD: usize = 8;
-    const W: usize = KD + 1;
+    const { assert!(KD == 7 || KD == 8) };
+    let w = KD + 1;
     if n < KD + 2 {
         return Ok(None);
     }
-    assert_eq!(src.len(), n * W, "band storage");
+    assert_eq!(src.len(), n * w, "band storage");
     let cols = n - KD - 1;
     let mut l = copy_into(storage, src);
-    let mut m = vec![0.0f64; n + W];
+    let mut m = vec![0.0f64; n + w];
     for k in 0..=KD {
         raise_maxima::<KD>(src, &mut m, k);
     }
     let lp = l.as_mut_ptr();
-    // SAFETY (all `unsafe` blocks): `l.len() = n W` (asserted on `src`), and every access is
-    // inside it: the farthest is entry 3 of column `j + 8` at the last step `j = n - 10`,
-    // offset `(n - 2) W + 3`.
+    // SAFETY (all `unsafe` blocks): `l.len() = n w` (asserted on `src`), and every access is
+    // inside it: the farthest is entry 3 of column `j + KD` at the last step
+    // `j = n - KD - 2`, offset `(n - 2) w + 3`.
     let z = _mm256_setzero_pd();
     let mut dj = l[0];
     // c = D_j L_{., j}: rows j+1..=j+4 and j+5..=j+8.
-    let (mut ca, mut cb) = unsafe { (_mm256_loadu_pd(lp.add(1)), _mm256_loadu_pd(lp.add(5))) };
+    let (mut ca, mut cb) = unsafe {
+        (
+            _mm256_loadu_pd(lp.add(1)),
+            padded::<KD>(_mm256_loadu_pd(lp.add(5))),
+        )
+    };
     // Column j + 1 (offsets 0, 1..=4, 5..=8), in registers.
-    let mut nx0 = l[W];
+    let mut nx0 = l[w];
     let (mut nx1, mut nx2) = unsafe {
         (
-            _mm256_loadu_pd(lp.add(W + 1)),
-            _mm256_loadu_pd(lp.add(W + 5)),
+            _mm256_loadu_pd(lp.add(w + 1)),
+            _mm256_loadu_pd(lp.add(w + 5)),
         )
     };
     for j in 0..cols {
         check_pivot(j, n, dj)?;
-        let base = unsafe { lp.add(j * W) };
+        let base = unsafe { lp.add(j * w) };
         let vd = _mm256_set1_pd(dj);
         let la = _mm256_div_pd(ca, vd);
         let lb = _mm256_div_pd(cb, vd);
@@ -84,7 +105,7 @@ pub(super) unsafe fn factor(
             _mm256_storeu_pd(base.add(1), la);
             _mm256_storeu_pd(base.add(5), lb);
         }
-        // The windows c[s..s + 4] (zero past row j + 8).
+        // The windows c[s..s + 4] (zero past row j + KD).
         let c2 = _mm256_permute2f128_pd::<0x21>(ca, cb);
         let c6 = _mm256_permute2f128_pd::<0x21>(cb, z);
         let c1 = _mm256_shuffle_pd::<0b0101>(ca, c2);
@@ -100,7 +121,7 @@ pub(super) unsafe fn factor(
         // Column j + 2 from memory into registers (the next step's column j + 1), read at
         // offsets 1..=8 so that it needs no shift: its entries r take c[r + 1].
         let v1 = splat::<0x55>(la);
-        let col2 = unsafe { base.add(2 * W) };
+        let col2 = unsafe { base.add(2 * w) };
         let nn0 = (-_mm256_cvtsd_f64(c1)).mul_add(_mm256_cvtsd_f64(v1), unsafe { *col2 });
         let (nn1, nn2) = unsafe {
             (
@@ -108,52 +129,55 @@ pub(super) unsafe fn factor(
                 _mm256_fnmadd_pd(c6, v1, _mm256_loadu_pd(col2.add(5))),
             )
         };
-        // Columns j + 3 ..= j + 8 in memory: column j + d takes c[d - 1 ..] and L_{j+d, j}.
+        // Columns j + 3 ..= j + KD in memory: column j + d takes c[d - 1 ..] and L_{j+d, j}.
         unsafe {
-            let col = base.add(3 * W);
+            let col = base.add(3 * w);
             let v = splat::<0xAA>(la);
             _mm256_storeu_pd(col, _mm256_fnmadd_pd(c2, v, _mm256_loadu_pd(col)));
             _mm256_storeu_pd(
                 col.add(4),
                 _mm256_fnmadd_pd(c6, v, _mm256_loadu_pd(col.add(4))),
             );
-            let col = base.add(4 * W);
+            let col = base.add(4 * w);
             let v = splat::<0xFF>(la);
             _mm256_storeu_pd(col, _mm256_fnmadd_pd(c3, v, _mm256_loadu_pd(col)));
             _mm256_storeu_pd(
                 col.add(4),
                 _mm256_fnmadd_pd(c7, v, _mm256_loadu_pd(col.add(4))),
             );
-            let col = base.add(5 * W);
+            let col = base.add(5 * w);
             let v = splat::<0x00>(lb);
             _mm256_storeu_pd(col, _mm256_fnmadd_pd(cb, v, _mm256_loadu_pd(col)));
-            let col = base.add(6 * W);
+            let col = base.add(6 * w);
             let v = splat::<0x55>(lb);
             _mm256_storeu_pd(col, _mm256_fnmadd_pd(c5, v, _mm256_loadu_pd(col)));
-            let col = base.add(7 * W);
+            let col = base.add(7 * w);
             let v = splat::<0xAA>(lb);
             _mm256_storeu_pd(col, _mm256_fnmadd_pd(c6, v, _mm256_loadu_pd(col)));
-            let col = base.add(8 * W);
-            let v = splat::<0xFF>(lb);
-            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c7, v, _mm256_loadu_pd(col)));
+            if KD == 8 {
+                let col = base.add(8 * w);
+                let v = splat::<0xFF>(lb);
+                _mm256_storeu_pd(col, _mm256_fnmadd_pd(c7, v, _mm256_loadu_pd(col)));
+            }
         }
         dj = dn;
-        (ca, cb) = (cna, cnb);
+        (ca, cb) = (cna, padded::<KD>(cnb));
         (nx0, nx1, nx2) = (nn0, nn1, nn2);
         raise_maxima::<KD>(src, &mut m, j + KD + 1);
     }
-    let mut tail = [0.0f64; 2 * W];
+    // (One entry more than two columns: `nx2` spans offsets 5..=8 of a column of `w` entries.)
+    let mut tail = [0.0f64; 19];
     tail[0] = dj;
     unsafe {
         _mm256_storeu_pd(tail.as_mut_ptr().add(1), ca);
         _mm256_storeu_pd(tail.as_mut_ptr().add(5), cb);
-        tail[W] = nx0;
-        _mm256_storeu_pd(tail.as_mut_ptr().add(W + 1), nx1);
-        _mm256_storeu_pd(tail.as_mut_ptr().add(W + 5), nx2);
+        tail[w] = nx0;
+        _mm256_storeu_pd(tail.as_mut_ptr().add(w + 1), nx1);
+        _mm256_storeu_pd(tail.as_mut_ptr().add(w + 5), nx2);
     }
-    l[cols * W..(cols + 2) * W].copy_from_slice(&tail);
+    l[cols * w..(cols + 2) * w].copy_from_slice(&tail[..2 * w]);
     let mut ratio = *max_ratio;
-    for (mj, dcol) in m[..cols].iter().zip(l.chunks_exact(W)) {
+    for (mj, dcol) in m[..cols].iter().zip(l.chunks_exact(w)) {
         ratio = ratio.max(mj / dcol[0].abs());
     }
     *max_ratio = ratio;
