@@ -953,12 +953,7 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
         return Ok(None);
     }
     let cols = n - KD - 1;
-    let mut l = copy_into(storage, src);
-    // Row/column maxima, padded by w so every column's window is whole.
-    let mut m = vec![0.0f64; n + w];
-    for k in 0..=KD {
-        raise_maxima::<KD>(src, &mut m, k);
-    }
+    let (mut l, mut m) = fixed_start::<KD>(src, n, storage);
     // Column j: pivot dj and the sub-diagonal part c (D_j L_ij), rows j+1..=j+KD, in cp
     // padded with zeros.
     let mut dj = l[0];
@@ -967,7 +962,6 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
     // Column j + 1 (offsets 0..=KD), kept in registers from the step that updated it last.
     let mut nx = [0.0f64; P];
     nx[..w].copy_from_slice(&l[w..2 * w]);
-    let mut ratio = *max_ratio;
     for j in 0..cols {
         // Columns j..=j+KD (entries (j + d) * w + (r - d), r <= KD, relative).
         let win = &mut l[j * w..(j + KD + 1) * w];
@@ -1012,13 +1006,44 @@ fn factor_fixed<const KD: usize, const P: usize, M: Madd>(
     l[cols * w] = dj;
     l[cols * w + 1..cols * w + 1 + KD].copy_from_slice(&cp[..KD]);
     l[(cols + 1) * w..(cols + 2) * w].copy_from_slice(&nx[..w]);
-    // The pivot growth, off the pivot chain (max is exact: any order gives the same value).
-    for (mj, dcol) in m[..cols].iter().zip(l.chunks_exact(w)) {
+    Ok(Some(fixed_finish::<KD>(l, m, n, cols, max_ratio)))
+}
+
+/// The start of the column kernels with `KD` fixed ([`factor_fixed`], `narrow_avx2`): the
+/// factor's copy of the band `src` (in `storage`'s vector) and the row/column maxima of its
+/// first `KD + 1` columns, padded by `KD + 1` so that every column's window is whole.
+#[inline(always)]
+fn fixed_start<const KD: usize>(
+    src: &[f64],
+    n: usize,
+    storage: &mut Option<Vec<f64>>,
+) -> (Vec<f64>, Vec<f64>) {
+    let l = copy_into(storage, src);
+    let mut m = vec![0.0f64; n + KD + 1];
+    for k in 0..=KD {
+        raise_maxima::<KD>(src, &mut m, k);
+    }
+    (l, m)
+}
+
+/// The end of the column kernels with `KD` fixed: the pivot growth of the `cols` factored
+/// columns raised in `max_ratio` (off the pivot chain; max is exact, any order gives the same
+/// value) and the maxima cut to `n`.
+#[inline(always)]
+fn fixed_finish<const KD: usize>(
+    l: Vec<f64>,
+    mut m: Vec<f64>,
+    n: usize,
+    cols: usize,
+    max_ratio: &mut f64,
+) -> (Vec<f64>, Vec<f64>, usize) {
+    let mut ratio = *max_ratio;
+    for (mj, dcol) in m[..cols].iter().zip(l.chunks_exact(KD + 1)) {
         ratio = ratio.max(mj / dcol[0].abs());
     }
     *max_ratio = ratio;
     m.truncate(n);
-    Ok(Some((l, m, cols)))
+    (l, m, cols)
 }
 
 /// [`factor_fixed`] for `KD = 7, 8`: with [`Fused`] on a CPU with AVX2 and FMA, the explicit

@@ -965,20 +965,17 @@ impl TaylorTerms {
             let (h1, h2, h3) = (1.0 / h, 1.0 / (h * h), 1.0 / (h * h * h));
             let second = |d: f64, ta: f64, tb: f64| -6.0 * d * h2 + (2.0 * ta + 4.0 * tb) * h1;
             let third = |d: f64, ta: f64, tb: f64| -12.0 * d * h3 + 6.0 * (ta + tb) * h2;
+            let (ku, ju): (Vec<f64>, Vec<f64>) = du
+                .iter()
+                .zip(ta.u.iter().zip(&tb.u))
+                .map(|(&d, (&x, &y))| (second(d, x, y), third(d, x, y)))
+                .unzip();
             let kappa = Tangent {
-                u: du
-                    .iter()
-                    .zip(ta.u.iter().zip(&tb.u))
-                    .map(|(&d, (&x, &y))| second(d, x, y))
-                    .collect(),
+                u: ku,
                 p: second(dp, ta.p, tb.p),
             };
             let jerk = Tangent {
-                u: du
-                    .iter()
-                    .zip(ta.u.iter().zip(&tb.u))
-                    .map(|(&d, (&x, &y))| third(d, x, y))
-                    .collect(),
+                u: ju,
                 p: third(dp, ta.p, tb.p),
             };
             let (sk, sj) = (size(&kappa), size(&jerk));

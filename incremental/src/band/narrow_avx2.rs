@@ -18,7 +18,7 @@
 //! Cost per column (`KD = 8`): two 4-lane divisions, 14 fused multiply-adds (8 of them 4-lane updates in
 //! memory), 8 loads and 8 stores of the trailing columns, the maxima of the entering column.
 
-use super::{check_pivot, copy_into, raise_maxima, BandError};
+use super::{check_pivot, fixed_finish, fixed_start, raise_maxima, BandError};
 use std::arch::x86_64::{
     __m256d, _mm256_blend_pd, _mm256_cvtsd_f64, _mm256_div_pd, _mm256_fnmadd_pd, _mm256_loadu_pd,
     _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setzero_pd,
@@ -68,11 +68,7 @@ pub(super) unsafe fn factor<const KD: usize>(
     }
     assert_eq!(src.len(), n * w, "band storage");
     let cols = n - KD - 1;
-    let mut l = copy_into(storage, src);
-    let mut m = vec![0.0f64; n + w];
-    for k in 0..=KD {
-        raise_maxima::<KD>(src, &mut m, k);
-    }
+    let (mut l, mut m) = fixed_start::<KD>(src, n, storage);
     let lp = l.as_mut_ptr();
     // SAFETY (all `unsafe` blocks): `l.len() = n w` (asserted on `src`), and every access is
     // inside it: the farthest is entry 3 of column `j + KD` at the last step
@@ -176,11 +172,5 @@ pub(super) unsafe fn factor<const KD: usize>(
         _mm256_storeu_pd(tail.as_mut_ptr().add(w + 5), nx2);
     }
     l[cols * w..(cols + 2) * w].copy_from_slice(&tail[..2 * w]);
-    let mut ratio = *max_ratio;
-    for (mj, dcol) in m[..cols].iter().zip(l.chunks_exact(w)) {
-        ratio = ratio.max(mj / dcol[0].abs());
-    }
-    *max_ratio = ratio;
-    m.truncate(n);
-    Ok(Some((l, m, cols)))
+    Ok(Some(fixed_finish::<KD>(l, m, n, cols, max_ratio)))
 }
