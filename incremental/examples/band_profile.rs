@@ -1,4 +1,5 @@
-//! Time (and, under callgrind, instructions) of the banded `LDL^T`, its solves and `K x` on the
+//! Time (and, under callgrind, instructions) of the banded `LDL^T`, its solves (one
+//! right-hand side, and two by `solve2_in_place`) and `K x` on the
 //! tangent of the pinned Timoshenko column (quadratic elements), issue 13.
 //!
 //! `cargo run --release -p softbeam-incremental --example band_profile [elements] [reps] [kd]`
@@ -75,6 +76,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         ts = ts.min(t.elapsed().as_secs_f64() / 20.0);
     }
+    let (mut xa, mut xb) = (u.clone(), u.clone());
+    let mut ts2 = f64::INFINITY;
+    for _ in 0..batches {
+        let t = Instant::now();
+        for _ in 0..20 {
+            xa.copy_from_slice(&u);
+            xb.copy_from_slice(&u);
+            f.solve2_in_place(black_box(&mut xa), black_box(&mut xb));
+        }
+        ts2 = ts2.min(t.elapsed().as_secs_f64() / 20.0);
+    }
     let mut tm = f64::INFINITY;
     for _ in 0..batches {
         let t = Instant::now();
@@ -87,11 +99,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let madd_f = (n * kd * (kd + 1) / 2) as f64;
     let madd_s = (2 * n * kd) as f64;
     println!(
-        "n {n} kd {kd}: ldlt {:.2} us ({:.2} G madd/s), solve {:.2} us ({:.2} G madd/s), K x {:.2} us ({:.2} G madd/s), negative pivots {}",
+        "n {n} kd {kd}: ldlt {:.2} us ({:.2} G madd/s), solve {:.2} us ({:.2} G madd/s), two solves {:.2} us, K x {:.2} us ({:.2} G madd/s), negative pivots {}",
         tf * 1e6,
         madd_f / tf * 1e-9,
         ts * 1e6,
         madd_s / ts * 1e-9,
+        ts2 * 1e6,
         tm * 1e6,
         madd_m / tm * 1e-9,
         f.inertia().0

@@ -1205,8 +1205,10 @@ impl BandLdlt {
     /// multiply-add per row (`x_i` needs `x_{i-1}`), so for small `kd` the time is
     /// `~ 2 n t_fma` latency. For the beam bandwidths (5, 7, 8, 11, 14) both sweeps are
     /// row-oriented, farthest term first (the nearest, on the chain, last and
-    /// held in a register); other `kd` use column axpys forward and four partial sums
-    /// per row backward. Multiply-adds are fused on AVX2 + FMA CPUs (see
+    /// held in a register; up to kd 8 the last `kd` unknowns stay in registers, so a row is
+    /// `kd` loads of `L` and `kd` multiply-adds, 4.9 us at n = 1200, kd 8, against 8.0 us
+    /// re-reading them, [`WINDOW_MAX_KD`]); other `kd` use column axpys forward and four
+    /// partial sums per row backward. Multiply-adds are fused on AVX2 + FMA CPUs (see
     /// [`BandMatrix::ldlt`]). To solve two right-hand sides with one factor use
     /// [`Self::solve2_in_place`]: the two chains interleave, for about the time of one.
     pub fn solve_in_place(&self, x: &mut [f64]) {
@@ -1300,10 +1302,21 @@ fn nmadd_lanes<const R: usize, M: Madd>(s: &mut [f64; R], a: f64, x: &[f64; R]) 
     }
 }
 
+/// The widest band whose solves keep a window of `2 KD` unknowns in registers
+/// ([`forward_fixed`], [`backward_fixed`]). Measured (`band_profile 200 5000 KD`, n = 1200,
+/// one right-hand side, 2026-12-25): kd 5 / 7 / 8 take 4.24 / 4.76 / 4.96 us with the window
+/// against 6.14 / 7.55 / 7.96 us without; at kd 11 and 14 the window spills (16 vector
+/// registers) and took 19.7 and 24.2 us against 9.9 and 12.5 us.
+const WINDOW_MAX_KD: usize = 8;
+
 /// Forward substitution `x_i -= sum_{d = KD..1} L_{i,i-d} x_{i-d}` by rows, farthest term
-/// first; the two nearest unknowns (on the dependency chain) stay in registers, the others
-/// are re-read (stored at least two rows earlier). The order of the operations on each `x_i`
-/// is that of the column axpys in [`forward_generic`].
+/// first (the nearest, on the dependency chain `x_i <- x_{i-1}`, last). For `KD <=`
+/// [`WINDOW_MAX_KD`] blocks of `KD` rows keep the `KD` unknowns before the block and the
+/// block's own in registers, so each row is `KD` loads of `L` and `KD` multiply-adds, no
+/// re-read of `x`; the rows left over (and wider bands) keep the two nearest unknowns in
+/// registers and re-read the others (stored at least two rows earlier). The order of the
+/// operations on each `x_i` is that of the column axpys in [`forward_generic`], so the
+/// blocks change no bit (`windowed_solves_are_the_row_sweeps_bit_for_bit`).
 #[inline(always)]
 fn forward_fixed<const KD: usize, const R: usize, M: Madd>(l: &[f64], x: &mut [[f64; R]]) {
     let n = x.len();
@@ -1318,8 +1331,36 @@ fn forward_fixed<const KD: usize, const R: usize, M: Madd>(l: &[f64], x: &mut [[
     if n <= KD {
         return;
     }
-    let (mut p2, mut p1) = (x[KD - 2], x[KD - 1]);
-    for i in KD..n {
+    // Blocks of KD rows with the KD unknowns before the block in registers (`win[k]` =
+    // `x_{i-KD+k}`) and the block's own as they are found (`new[r]` = `x_{i+r}`): with the
+    // loops over `r` and `q` unrolled every index is a constant, so no unknown is re-read.
+    let mut i = KD;
+    let mut win: [[f64; R]; KD] = [[0.0; R]; KD];
+    win.copy_from_slice(&x[..KD]);
+    while R == 1 && KD <= WINDOW_MAX_KD && i + KD <= n {
+        // Rows i..i+KD read L_{row,row-d} = l[(row - d) w + d], from (i - KD) w to
+        // (i + KD - 2) w + 1.
+        let blk = &l[(i - KD) * w..(i + KD - 1) * w];
+        let mut new: [[f64; R]; KD] = [[0.0; R]; KD];
+        for r in 0..KD {
+            let mut s = x[i + r];
+            for q in 0..KD {
+                // d = KD - q, farthest first; x_{i+r-d}.
+                let xv = if q + r >= KD {
+                    new[q + r - KD]
+                } else {
+                    win[q + r]
+                };
+                nmadd_lanes::<R, M>(&mut s, blk[(r + q) * w + KD - q], &xv);
+            }
+            new[r] = s;
+        }
+        x[i..i + KD].copy_from_slice(&new);
+        win = new;
+        i += KD;
+    }
+    let (mut p2, mut p1) = (x[i - 2], x[i - 1]);
+    for i in i..n {
         // L_{i,i-d} = l[(i - d) w + d]; relative to (i - KD) w with q = KD - d: q w + KD - q.
         let lr = &l[(i - KD) * w..i * w];
         let mut s = x[i];
@@ -1335,8 +1376,9 @@ fn forward_fixed<const KD: usize, const R: usize, M: Madd>(l: &[f64], x: &mut [[
 }
 
 /// Backward substitution `x_j = y_j / D_j - sum_{d = KD..1} L_{j+d,j} x_{j+d}` by rows
-/// (contiguous column `j` of the factor), farthest term first, the two nearest unknowns in
-/// registers.
+/// (contiguous column `j` of the factor), farthest term first: blocks of `KD` rows with a
+/// register window for `KD <=` [`WINDOW_MAX_KD`] as in [`forward_fixed`], then (and for wider
+/// bands) the two nearest unknowns in registers.
 #[inline(always)]
 fn backward_fixed<const KD: usize, const R: usize, M: Madd>(l: &[f64], x: &mut [[f64; R]]) {
     let n = x.len();
@@ -1353,8 +1395,37 @@ fn backward_fixed<const KD: usize, const R: usize, M: Madd>(l: &[f64], x: &mut [
     if n <= KD {
         return;
     }
-    let (mut p2, mut p1) = (x[n - KD + 1], x[n - KD]);
-    for j in (0..n - KD).rev() {
+    // Blocks of KD rows going up, as in `forward_fixed`: `win[k]` = `x_{i+k}` (the KD unknowns
+    // below the block, rows i - KD..i), `new[r]` = `x_{i-1-r}`.
+    let mut i = n - KD;
+    let mut win: [[f64; R]; KD] = [[0.0; R]; KD];
+    win.copy_from_slice(&x[i..n]);
+    while R == 1 && KD <= WINDOW_MAX_KD && i >= KD {
+        // Rows i - KD..i read their columns, l[(i - KD) w..i w].
+        let blk = &l[(i - KD) * w..i * w];
+        let mut new: [[f64; R]; KD] = [[0.0; R]; KD];
+        for r in 0..KD {
+            // Row j = i - 1 - r, column j at (KD - 1 - r) w of the block.
+            let c = (KD - 1 - r) * w;
+            let dj = blk[c];
+            let mut s = x[i - 1 - r].map(|v| v / dj);
+            for d in (1..=KD).rev() {
+                // x_{j+d}: below the block for d > r, else found in this block.
+                let xv = if d > r { win[d - 1 - r] } else { new[r - d] };
+                nmadd_lanes::<R, M>(&mut s, blk[c + d], &xv);
+            }
+            new[r] = s;
+        }
+        for (r, v) in new.iter().enumerate() {
+            x[i - 1 - r] = *v;
+        }
+        for k in 0..KD {
+            win[k] = new[KD - 1 - k];
+        }
+        i -= KD;
+    }
+    let (mut p2, mut p1) = (x[i + 1], x[i]);
+    for j in (0..i).rev() {
         let lc = &l[j * w..(j + 1) * w];
         let dj = lc[0];
         let mut s = x[j].map(|v| v / dj);
@@ -1952,6 +2023,59 @@ mod tests {
     /// right-hand side), for the fixed kernels and the generic path, dispatched and portable;
     /// and the portable solve is within round-off of the reference loop (same forward order,
     /// backward order reversed): `|x - x_ref| <= 1e-12 cond-free scale` checked through the
+    /// The row sweeps without register windows, in the fixed-bandwidth kernels' order:
+    /// forward `x_i -= L_{i,i-d} x_{i-d}` for `d = kd..1`, backward `x_j = x_j / D_j` then
+    /// `x_j -= L_{j+d,j} x_{j+d}` for `d = kd..1`.
+    fn row_solve_reference<M: Madd>(l: &[f64], kd: usize, x: &mut [f64]) {
+        let (n, w) = (x.len(), kd + 1);
+        for i in 0..n {
+            let mut s = x[i];
+            for d in (1..=kd.min(i)).rev() {
+                s = M::nmadd(s, l[(i - d) * w + d], x[i - d]);
+            }
+            x[i] = s;
+        }
+        for j in (0..n).rev() {
+            let mut s = x[j] / l[j * w];
+            for d in (1..=kd.min(n - 1 - j)).rev() {
+                s = M::nmadd(s, l[j * w + d], x[j + d]);
+            }
+            x[j] = s;
+        }
+    }
+
+    /// The fixed-bandwidth solves (blocks of `kd` rows with the previous `kd` unknowns in
+    /// registers, then the rows left over) are the plain row sweeps bit for bit, with both
+    /// multiply-adds, for every remainder of `n` modulo `kd` around one, two and several
+    /// blocks.
+    #[test]
+    fn windowed_solves_are_the_row_sweeps_bit_for_bit() {
+        fn check<M: Madd>(f: &BandLdlt, b: &[f64], tag: &str) {
+            let mut x: Vec<[f64; 1]> = b.iter().map(|v| [*v]).collect();
+            f.solve_with::<1, M>(&mut x);
+            let mut r = b.to_vec();
+            row_solve_reference::<M>(&f.l, f.kd, &mut r);
+            for (i, (a, e)) in x.iter().zip(&r).enumerate() {
+                assert_eq!(a[0].to_bits(), e.to_bits(), "{tag}: row {i}");
+            }
+        }
+        let mut rng = Rng(0x5e1f_2026_1225_0002);
+        let mut compared = 0;
+        for kd in [5usize, 7, 8, 11, 14] {
+            let sizes = (kd + 1..=3 * kd + 2).chain([5 * kd + 3, 200]);
+            for n in sizes {
+                let k = random_band(n, kd, false, 0.0, &mut rng);
+                let Ok(f) = k.ldlt() else { continue };
+                let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+                // (`Fused` off the dispatch is `mul_add`, correctly rounded on any CPU.)
+                check::<Separate>(&f, &b, &format!("separate kd {kd} n {n}"));
+                check::<Fused>(&f, &b, &format!("fused kd {kd} n {n}"));
+                compared += 1;
+            }
+        }
+        assert!(compared >= 100, "{compared} bands compared");
+    }
+
     /// residual in `random_band_solves_and_inertia_match_dense`.
     #[test]
     fn solve2_matches_two_solves_bit_for_bit() {
