@@ -6,7 +6,7 @@
 //! `plane-strain` law on nested meshes, [`softbeam_incremental::strip_problem::reference_levels`],
 //! graded [`REFERENCE_GRADING`]:1 towards bonded faces: the meshes of the `--tolerance`
 //! chooser's strip references), with its own discretisation error estimated from the levels
-//! ([`reference`]). The error against the reference is then the
+//! ([`reference()`]). The error against the reference is then the
 //! model-plus-discretisation error, up to the reference's own estimate. Points not dominated in
 //! (time, error against the reference) form the Pareto front.
 //!

@@ -36,6 +36,15 @@ fn specials(br: &Branch) -> Vec<Special> {
 /// differently, so the two errors do not cancel. Measured: at most 1.6e-10 with the default
 /// lag, 1.8e-9 with the aggressive one (the slender elastica's branch point, where the
 /// bending eigenvalue's slope is ~1e-6 of the membrane scale; see the output).
+///
+/// At that branch point (the second, `p = 7.1876e-6`) the agreement rests on the three runs
+/// taking the same steps (2093 points each), not on the localisation resolving the load to
+/// `2e-8`: across its final bracket the test function, the eigenvalue of `K` nearest zero, is
+/// at the round-off level of `K` (`|lambda| <= 3e-14`, changing sign erratically between
+/// probes `1e-9` of a step apart), which fixes the load only to about `1e-8` of it (noise over
+/// slope, measured 2026-12-25; the runs with the third-order predictor, which step
+/// differently, put it 1.8e-8 and 4.6e-7 away). A change that moves the steps there must
+/// revisit this tolerance with that floor, not loosen it to pass.
 fn compare_lags(tag: &str, p_scale: f64, run: impl Fn(f64) -> Branch) -> [Branch; 3] {
     let exact = run(0.0);
     let default = run(ContinuationOptions::default().lagged_tangent_step);

@@ -1207,7 +1207,7 @@ impl BandLdlt {
     /// row-oriented, farthest term first (the nearest, on the chain, last and
     /// held in a register; up to kd 8 the last `kd` unknowns stay in registers, so a row is
     /// `kd` loads of `L` and `kd` multiply-adds, 4.9 us at n = 1200, kd 8, against 8.0 us
-    /// re-reading them, [`WINDOW_MAX_KD`]); other `kd` use column axpys forward and four
+    /// re-reading them, `WINDOW_MAX_KD`); other `kd` use column axpys forward and four
     /// partial sums per row backward. Multiply-adds are fused on AVX2 + FMA CPUs (see
     /// [`BandMatrix::ldlt`]). To solve two right-hand sides with one factor use
     /// [`Self::solve2_in_place`]: the two chains interleave, for about the time of one.

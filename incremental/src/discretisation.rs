@@ -12,9 +12,9 @@
 //!   dofs `(u, u', v, v')`, `phi = atan2(y', x')`, 3-point Gauss; critical loads `O(h^4)`.
 //!
 //! Storage is O(1) per element: the mesh is uniform, the shape functions are tabulated once at
-//! the reference Gauss points ([`crate::element::Reference`]) and interior nodes own
+//! the reference Gauss points (`element::Reference`) and interior nodes own
 //! consecutive unknowns, so only the two end nodes carry explicit (support) dof maps. The
-//! element kernels are in [`crate::element`].
+//! element kernels are in the crate's private `element` module.
 
 use crate::band::BandMatrix;
 use crate::element::{self, Reference, Work, MAX_LOCAL};
@@ -1184,7 +1184,7 @@ impl BeamDiscretisation {
     /// The first Gauss point, in element order, of state `u` where the law is not convex
     /// ([`SectionLaw::is_convex`] false): `(X / L, strain)`, or `None`. The answer of
     /// searching [`Self::strains`], without building the list, compiled like the assembly
-    /// ([`Self::in_kernel_context`]; the paper's law and its unshearable form inlined): the
+    /// (`in_kernel_context`; the paper's law and its unshearable form inlined): the
     /// continuation asks it once per step. Cost: one strain and one law tangent per Gauss
     /// point up to the first non-convex one.
     pub fn first_non_convex(&self, u: &[f64]) -> Option<(f64, Strain)> {

@@ -223,7 +223,7 @@ impl Factor {
     ///
     /// With a trusted `LDL^T`: its two triangular solves, `O(n kd)`. Otherwise the `LDL^T`
     /// solution is accepted when its componentwise backward error is at most
-    /// [`accepted_backward_error`] (one product with `K` and one with `|K|`), else after one
+    /// `accepted_backward_error` (one product with `K` and one with `|K|`), else after one
     /// step of iterative refinement that meets it; else the pivoted LU's solution is returned.
     /// (A large pivot growth flags ill-conditioning as well as instability; the check tells
     /// them apart: an ill-conditioned but stable factorisation passes.)

@@ -6,7 +6,7 @@
 //! of `||R||_2^2`) and stays inside the law's domain.
 //!
 //! **Convergence criterion** (exactly as coded in [`criterion`]): with `F` =
-//! [`Discretisation::force_scale`], `tol = rtol F` and `K = K(u, p)` the tangent at the iterate,
+//! `Discretisation::force_scale`, `tol = rtol F` and `K = K(u, p)` the tangent at the iterate,
 //! the iterate is converged when every entry satisfies
 //! `|R_i| <= tol + c_k 64 eps (|K| |u|)_i`,
 //! where `c_0 = 0` at the start point and `c_k = 1` after at least one Newton iteration. The

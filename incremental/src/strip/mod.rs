@@ -1228,7 +1228,7 @@ impl StripDiscretisation {
         &self.fixed.global
     }
 
-    /// Largest load entry at `p` (as [`crate::Discretisation::force_scale`]).
+    /// Largest load entry at `p` (as `Discretisation::force_scale`).
     pub fn force_scale(&self, p: f64) -> f64 {
         self.fixed
             .global
