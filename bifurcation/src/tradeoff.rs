@@ -27,8 +27,7 @@ use softbeam_incremental::strip_problem::{
     reference_levels, REFERENCE_GRADING, REFERENCE_ROUND_OFF,
 };
 use softbeam_incremental::{
-    ColumnSupports, Discretisation, End, Load, LoadKind, Resolution, Scene, StripResolution,
-    Support,
+    ColumnSupports, Discretisation, Resolution, Scene, StripResolution, Support,
 };
 use softbeam_model::slab::slab_critical;
 use softbeam_model::LawKind;
@@ -148,17 +147,7 @@ fn scene(case: &Case, law: LawKind, res: Resolution) -> Scene {
     match case {
         Case::CriticalPinned { .. } => Scene::column(law, s, ColumnSupports::Pinned, res),
         Case::PlatenPostBuckling { .. } => Scene::platen_column(law, s, res),
-        Case::CantileverTip { .. } => Scene {
-            law,
-            slenderness: s,
-            left: Support::Clamped,
-            right: Support::Free,
-            loads: vec![Load::scaled(LoadKind::EndForce {
-                end: End::Right,
-                force: [0.0, -1.0],
-            })],
-            resolution: res,
-        },
+        Case::CantileverTip { .. } => Scene::tip_loaded_cantilever(law, s, res),
     }
 }
 

@@ -4,9 +4,7 @@
 use crate::continuation::{Continuation, ContinuationOptions, StopReason};
 use crate::critical::{critical_points, CriticalOptions};
 use crate::tradeoff::*;
-use softbeam_incremental::{
-    ColumnSupports, Discretisation, End, Load, LoadKind, Resolution, Scene, Support,
-};
+use softbeam_incremental::{ColumnSupports, Discretisation, Resolution, Scene};
 use softbeam_model::analytic::buckling::closed_form;
 use softbeam_model::slab::slab_critical;
 use softbeam_model::LawKind;
@@ -58,18 +56,7 @@ fn own_value(case: &Case, law: LawKind, r: Resolution) -> Option<(usize, f64)> {
             slenderness,
             load_ei,
         } => {
-            let d = Discretisation::new(&Scene {
-                law,
-                slenderness,
-                left: Support::Clamped,
-                right: Support::Free,
-                loads: vec![Load::scaled(LoadKind::EndForce {
-                    end: End::Right,
-                    force: [0.0, -1.0],
-                })],
-                resolution: r,
-            })
-            .ok()?;
+            let d = Discretisation::new(&Scene::tip_loaded_cantilever(law, slenderness, r)).ok()?;
             let opts = ContinuationOptions {
                 p_max: load_ei / (3.0 * slenderness * slenderness),
                 max_points: 2000,

@@ -56,20 +56,14 @@ fn discrete_critical_loads_converge_to_the_closed_form() {
 }
 
 fn cantilever(law: LawKind, s: f64, ne: usize) -> Discretisation {
-    Discretisation::new(&Scene {
+    Discretisation::new(&Scene::tip_loaded_cantilever(
         law,
-        slenderness: s,
-        left: Support::Clamped,
-        right: Support::Free,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [0.0, -1.0],
-        })],
-        resolution: Resolution {
+        s,
+        Resolution {
             elements: ne,
             order: 2,
         },
-    })
+    ))
     .unwrap()
 }
 

@@ -6,9 +6,7 @@ use softbeam_bifurcation::continuation::{
     critical_curve, Continuation, ContinuationOptions, CurveOptions, SlendernessDirection,
 };
 use softbeam_incremental::newton::criterion;
-use softbeam_incremental::{
-    ColumnSupports, Discretisation, End, Load, LoadKind, Need, Resolution, Scene, Support,
-};
+use softbeam_incremental::{ColumnSupports, Discretisation, Need, Resolution, Scene};
 use softbeam_model::LawKind;
 
 fn residual_and_tangent(
@@ -31,20 +29,14 @@ fn residual_and_tangent(
 
 #[test]
 fn branch_points_record_their_residual() {
-    let d = Discretisation::new(&Scene {
-        law: LawKind::Timoshenko,
-        slenderness: 20.0,
-        left: Support::Clamped,
-        right: Support::Free,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [0.0, -1.0],
-        })],
-        resolution: Resolution {
+    let d = Discretisation::new(&Scene::tip_loaded_cantilever(
+        LawKind::Timoshenko,
+        20.0,
+        Resolution {
             elements: 8,
             order: 2,
         },
-    })
+    ))
     .unwrap();
     let opts = ContinuationOptions {
         p_max: 5.0 / (3.0 * 400.0),

@@ -84,20 +84,14 @@ fn rotation_bound_holds_on_the_post_buckling_path_and_keeps_the_end_point() {
 #[test]
 fn load_bound_holds_on_the_cantilever_path_from_zero() {
     let s = 20.0;
-    let d = Discretisation::new(&Scene {
-        law: LawKind::Timoshenko,
-        slenderness: s,
-        left: Support::Clamped,
-        right: Support::Free,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [0.0, -1.0],
-        })],
-        resolution: Resolution {
+    let d = Discretisation::new(&Scene::tip_loaded_cantilever(
+        LawKind::Timoshenko,
+        s,
+        Resolution {
             elements: 16,
             order: 2,
         },
-    })
+    ))
     .unwrap();
     let p_ref = 1.0 / (3.0 * s * s);
     let run = |load_step: f64| {

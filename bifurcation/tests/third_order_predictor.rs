@@ -79,20 +79,14 @@ fn post_buckling_trace_keeps_its_special_points_in_fewer_iterations() {
 /// second-order run, at the same loads.
 #[test]
 fn a_step_that_misses_its_prediction_is_halved() {
-    let d = Discretisation::new(&Scene {
-        law: LawKind::Timoshenko,
-        slenderness: 5.0,
-        left: Support::Clamped,
-        right: Support::Free,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [0.0, -1.0],
-        })],
-        resolution: Resolution {
+    let d = Discretisation::new(&Scene::tip_loaded_cantilever(
+        LawKind::Timoshenko,
+        5.0,
+        Resolution {
             elements: 32,
             order: 2,
         },
-    })
+    ))
     .unwrap();
     let u0 = vec![0.0; d.ndof()];
     let p_ref = 1.0 / 75.0;

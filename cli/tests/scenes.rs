@@ -4,7 +4,7 @@ use softbeam_bifurcation::continuation::{measures, Continuation, ContinuationOpt
 use softbeam_bifurcation::critical::{critical_points, CriticalOptions};
 use softbeam_cli::{RunResult, SceneFile};
 use softbeam_incremental::{
-    ColumnSupports, Discretisation, End, Load, LoadKind, Resolution, Scene, Support,
+    ColumnSupports, Discretisation, Load, LoadKind, Resolution, Scene, Support,
 };
 use softbeam_model::analytic::closed_form;
 use softbeam_model::LawKind;
@@ -126,20 +126,14 @@ fn cantilever_trace_is_the_library_path() {
     let recs = jsonl(&["trace", &example("cantilever-tip-load.toml")]);
     // The library directly: clamped-free, dead vertical tip force, up to F L^2/EI = 10.
     let s = 10.0;
-    let sc = Scene {
-        law: LawKind::Timoshenko,
-        slenderness: s,
-        left: Support::Clamped,
-        right: Support::Free,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [0.0, -1.0],
-        })],
-        resolution: Resolution {
+    let sc = Scene::tip_loaded_cantilever(
+        LawKind::Timoshenko,
+        s,
+        Resolution {
             elements: 32,
             order: 2,
         },
-    };
+    );
     let d = Discretisation::new(&sc).unwrap();
     let p_max = 10.0 / (3.0 * s * s);
     // The scene's step rule for a trace without `analysis.max_step` (smooth to the eye).

@@ -305,6 +305,24 @@ impl Scene {
         }
     }
 
+    /// Cantilever under a transverse tip force: clamped at the left end, free at the right,
+    /// where a dead force `p = F / (mu B H)` acts downwards (`-y`, across the undeformed
+    /// axis; `F L^2 / EI = 3 p (L/H)^2`). The classical large-deflection benchmark
+    /// (Mattiasson's elliptic-integral solution).
+    pub fn tip_loaded_cantilever(law: LawKind, slenderness: f64, res: Resolution) -> Self {
+        Self {
+            law,
+            slenderness,
+            left: Support::Clamped,
+            right: Support::Free,
+            loads: vec![Load::scaled(LoadKind::EndForce {
+                end: End::Right,
+                force: [0.0, -1.0],
+            })],
+            resolution: res,
+        }
+    }
+
     /// Straight column between two frictionless rigid platens (each end face plane,
     /// perpendicular to the axis, free to slide across it; `Support::Platen`), compressed by
     /// the right platen's end force, load parameter `p = P / (mu B H)` (compression

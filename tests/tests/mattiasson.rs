@@ -14,9 +14,7 @@
 //! precision from the unloaded state (at 3000 it is not).
 
 use softbeam_bifurcation::continuation::measures;
-use softbeam_incremental::{
-    solve, Discretisation, End, Load, LoadKind, NewtonOptions, Resolution, Scene, Stats, Support,
-};
+use softbeam_incremental::{solve, Discretisation, NewtonOptions, Resolution, Scene, Stats};
 use softbeam_model::LawKind;
 use softbeam_tests::read;
 
@@ -24,20 +22,14 @@ use softbeam_tests::read;
 const HALF_UNIT: f64 = 0.5e-5;
 
 fn cantilever(law: LawKind, s: f64) -> Discretisation {
-    Discretisation::new(&Scene {
+    Discretisation::new(&Scene::tip_loaded_cantilever(
         law,
-        slenderness: s,
-        left: Support::Clamped,
-        right: Support::Free,
-        loads: vec![Load::scaled(LoadKind::EndForce {
-            end: End::Right,
-            force: [0.0, -1.0],
-        })],
-        resolution: Resolution {
+        s,
+        Resolution {
             elements: 32,
             order: 3,
         },
-    })
+    ))
     .expect("valid scene")
 }
 
