@@ -1306,7 +1306,10 @@ fn nmadd_lanes<const R: usize, M: Madd>(s: &mut [f64; R], a: f64, x: &[f64; R]) 
 /// ([`forward_fixed`], [`backward_fixed`]). Measured (`band_profile 200 5000 KD`, n = 1200,
 /// one right-hand side, 2026-12-25): kd 5 / 7 / 8 take 4.24 / 4.76 / 4.96 us with the window
 /// against 6.14 / 7.55 / 7.96 us without; at kd 11 and 14 the window spills (16 vector
-/// registers) and took 19.7 and 24.2 us against 9.9 and 12.5 us.
+/// registers) and took 19.7 and 24.2 us against 9.9 and 12.5 us. With two right-hand sides
+/// (pairs, [`BandLdlt::solve2_in_place`]) it took 7.6 / 8.0 / 8.6 us against 6.5 / 7.5 /
+/// 8.8 us at kd 5 / 7 / 8, and 8.5-16.6 us with its row loop unrolled by hand, so it is used
+/// for one right-hand side only.
 const WINDOW_MAX_KD: usize = 8;
 
 /// Forward substitution `x_i -= sum_{d = KD..1} L_{i,i-d} x_{i-d}` by rows, farthest term
