@@ -16,6 +16,8 @@
 //! `TARGET=k` sets `ContinuationOptions::target_iterations` (default 5; 2026-12-24 at 5000
 //! elements: 5 -> 2.10, 4 -> 2.22, 3 -> 2.59 Newton iterations per point, as shorter steps
 //! start nearer the round-off floor of the residual);
+//! `ORDER=k` sets the beam's Lagrange degree (default 2; 1, 3, 4 give the half-bandwidths 5,
+//! 11, 14);
 //! `PREDICTOR=3` sets `ContinuationOptions::third_order_predictor` (2026-12-25: 1.56 -> 1.36
 //! Newton iterations per point at 200 elements, 2.10 -> 1.70 at 5000);
 //! `SPECIALS=1` prints the special points of the branch after the summary line, and the Newton
@@ -40,7 +42,10 @@ fn main() {
     };
     let res = Resolution {
         elements: n,
-        order: 2,
+        order: std::env::var("ORDER")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(2),
     };
     let disc = match strip_ny {
         Some(ny) => {

@@ -510,8 +510,8 @@ impl BandMatrix {
             5 => factor_fixed::<5, 10, M>(&self.data, n, &mut max_ratio, st)?,
             7 => factor_avx2::<7, 14, M>(&self.data, n, &mut max_ratio, st)?,
             8 => factor_avx2::<8, 16, M>(&self.data, n, &mut max_ratio, st)?,
-            11 => factor_fixed::<11, 22, M>(&self.data, n, &mut max_ratio, st)?,
-            14 => factor_fixed::<14, 28, M>(&self.data, n, &mut max_ratio, st)?,
+            11 => factor_avx2::<11, 22, M>(&self.data, n, &mut max_ratio, st)?,
+            14 => factor_avx2::<14, 28, M>(&self.data, n, &mut max_ratio, st)?,
             _ => None,
         };
         let (mut l, colmax, done) = fixed.unwrap_or_else(|| {
@@ -1046,8 +1046,30 @@ fn fixed_finish<const KD: usize>(
     (l, m, cols)
 }
 
-/// [`factor_fixed`] for `KD = 7, 8`: with [`Fused`] on a CPU with AVX2 and FMA, the explicit
-/// AVX2 loop of [`narrow_avx2`] (the same operations, bit for bit up to the sign of zeros).
+/// The explicit AVX2 + FMA column loops, by half-bandwidth: [`narrow_avx2`] (7, 8),
+/// [`kd11_avx2`], [`kd14_avx2`]; `None` for the other bandwidths.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::type_complexity)]
+fn explicit_kernel<const KD: usize>() -> Option<
+    unsafe fn(
+        &[f64],
+        usize,
+        &mut f64,
+        &mut Option<Vec<f64>>,
+    ) -> Result<Option<(Vec<f64>, Vec<f64>, usize)>, BandError>,
+> {
+    match KD {
+        7 => Some(narrow_avx2::factor::<7>),
+        8 => Some(narrow_avx2::factor::<8>),
+        11 => Some(kd11_avx2::factor),
+        14 => Some(kd14_avx2::factor),
+        _ => None,
+    }
+}
+
+/// [`factor_fixed`] for the beams' bandwidths `KD = 7, 8, 11, 14`: with [`Fused`] on a CPU
+/// with AVX2 and FMA, the explicit loop of [`explicit_kernel`] (the same operations, bit for
+/// bit up to the sign of zeros; `tests::avx2_column_kernels_are_the_portable_loop_bit_for_bit`).
 #[allow(clippy::type_complexity)]
 #[inline(always)]
 fn factor_avx2<const KD: usize, const P: usize, M: Madd>(
@@ -1057,16 +1079,22 @@ fn factor_avx2<const KD: usize, const P: usize, M: Madd>(
     storage: &mut Option<Vec<f64>>,
 ) -> Result<Option<(Vec<f64>, Vec<f64>, usize)>, BandError> {
     #[cfg(target_arch = "x86_64")]
-    if M::FUSED
-        && std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma")
-    {
-        // SAFETY: the CPU has AVX2 and FMA (detected above).
-        return unsafe { narrow_avx2::factor::<KD>(src, n, max_ratio, storage) };
+    if let Some(kernel) = explicit_kernel::<KD>() {
+        if M::FUSED
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX2 and FMA (detected above), all the kernels need.
+            return unsafe { kernel(src, n, max_ratio, storage) };
+        }
     }
     factor_fixed::<KD, P, M>(src, n, max_ratio, storage)
 }
 
+#[cfg(target_arch = "x86_64")]
+mod kd11_avx2;
+#[cfg(target_arch = "x86_64")]
+mod kd14_avx2;
 #[cfg(target_arch = "x86_64")]
 mod narrow_avx2;
 
@@ -1669,19 +1697,6 @@ mod tests {
         }
     }
 
-    /// Both kernel flavours (fused multiply-adds as dispatched on this CPU, and portable)
-    /// against the dense nalgebra `LDL^T`: same inertia, and factor entries within
-    /// `|F - F_ref| <= 1e-13 g^2 max(1, |F_ref|)` with `g` the pivot growth. The two
-    /// computations are the same algorithm and differ only by the rounding of each operation
-    /// (`<= 1 ulp`, 1.1e-16); a perturbation of a pivot is amplified by at most `~g` in the
-    /// multipliers and again in the later pivots, hence `g^2`, with a margin of ~100 for the
-    /// `<= kd + 1` terms per entry. Random SPD and indefinite matrices, and indefinite ones
-    /// with a tiny pivot (`1e-6 .. 1e-9` of the entries) whose sign must come out right.
-    /// The explicit AVX2 loop for `kd = 8` (`narrow_avx2`) against the compiled portable loop
-    /// `factor_fixed::<8, 16, Fused>` it replaces on AVX2 + FMA CPUs: the same factor entries,
-    /// row/column maxima, factored-column count and pivot growth, compared with `==` (bit for
-    /// bit but for the sign of zeros), on definite, indefinite and nearly singular bands, and
-    /// the same error on a zero pivot. (Skipped on CPUs without AVX2 and FMA.)
     /// `K x` compiled for AVX2 (`band_mul_columns`, dispatched) against the same loop in the
     /// tests' baseline instruction set: equal bit for bit (no fused multiply-adds either way),
     /// for narrow bands (the row groups of `MUL_VEC_MIN_KD` and wider, and the column loop).
@@ -1702,9 +1717,15 @@ mod tests {
         }
     }
 
+    /// The explicit AVX2 loops for `kd = 7, 8` (`narrow_avx2`), 11 (`kd11_avx2`) and 14
+    /// (`kd14_avx2`) against the compiled portable loops `factor_fixed::<KD, 2 KD, Fused>` they replace on
+    /// AVX2 + FMA CPUs: the same factor entries, row/column maxima, factored-column count and
+    /// pivot growth, compared with `==` (bit for bit but for the sign of zeros), on definite,
+    /// indefinite and nearly singular bands, and the same error on a zero pivot. (Skipped on
+    /// CPUs without AVX2 and FMA.)
     #[cfg(target_arch = "x86_64")]
     #[test]
-    fn avx2_kd7_kd8_kernels_are_the_portable_loop_bit_for_bit() {
+    fn avx2_column_kernels_are_the_portable_loop_bit_for_bit() {
         if !(std::arch::is_x86_feature_detected!("avx2")
             && std::arch::is_x86_feature_detected!("fma"))
         {
@@ -1712,10 +1733,25 @@ mod tests {
         }
         let mut rng = Rng(0x0808_2026_1225_abcd);
         let mut compared = 0;
-        for (kd, n) in [7usize, 8]
-            .into_iter()
-            .flat_map(|kd| [1usize, 8, 9, 10, 11, 12, 17, 40, 333].map(|n| (kd, n)))
-        {
+        for (kd, n) in [7usize, 8, 11, 14].into_iter().flat_map(|kd| {
+            [
+                1usize,
+                8,
+                9,
+                10,
+                11,
+                12,
+                13,
+                14,
+                15,
+                16,
+                17,
+                2 * kd + 1,
+                40,
+                333,
+            ]
+            .map(|n| (kd, n))
+        }) {
             let mut cases = vec![
                 random_band(n, kd, true, 0.1, &mut rng),
                 random_band(n, kd, false, 0.0, &mut rng),
@@ -1742,6 +1778,16 @@ mod tests {
                         factor_fixed::<7, 14, Fused>(&k.data, n, &mut r1, &mut None),
                         unsafe { narrow_avx2::factor::<7>(&k.data, n, &mut r2, &mut None) },
                     )
+                } else if kd == 11 {
+                    (
+                        factor_fixed::<11, 22, Fused>(&k.data, n, &mut r1, &mut None),
+                        unsafe { kd11_avx2::factor(&k.data, n, &mut r2, &mut None) },
+                    )
+                } else if kd == 14 {
+                    (
+                        factor_fixed::<14, 28, Fused>(&k.data, n, &mut r1, &mut None),
+                        unsafe { kd14_avx2::factor(&k.data, n, &mut r2, &mut None) },
+                    )
                 } else {
                     (
                         factor_fixed::<8, 16, Fused>(&k.data, n, &mut r1, &mut None),
@@ -1766,9 +1812,17 @@ mod tests {
                 }
             }
         }
-        assert!(compared >= 30, "{compared}");
+        assert!(compared >= 80, "{compared}");
     }
 
+    /// Both kernel flavours (fused multiply-adds as dispatched on this CPU, and portable)
+    /// against the dense nalgebra `LDL^T`: same inertia, and factor entries within
+    /// `|F - F_ref| <= 1e-13 g^2 max(1, |F_ref|)` with `g` the pivot growth. The two
+    /// computations are the same algorithm and differ only by the rounding of each operation
+    /// (`<= 1 ulp`, 1.1e-16); a perturbation of a pivot is amplified by at most `~g` in the
+    /// multipliers and again in the later pivots, hence `g^2`, with a margin of ~100 for the
+    /// `<= kd + 1` terms per entry. Random SPD and indefinite matrices, and indefinite ones
+    /// with a tiny pivot (`1e-6 .. 1e-9` of the entries) whose sign must come out right.
     #[test]
     fn factor_matches_dense_reference_ldlt() {
         let mut rng = Rng(0x5151_2026_dead_beef);

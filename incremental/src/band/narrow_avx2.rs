@@ -4,7 +4,7 @@
 //!
 //! The same algorithm, the same operations on every entry in the same order, as
 //! `factor_fixed::<KD, 2 KD, Fused>` (the compiler's version of the loop, bit for bit up to
-//! the sign of zero entries; `tests::avx2_kd7_kd8_kernels_are_the_portable_loop_bit_for_bit`).
+//! the sign of zero entries; `tests::avx2_column_kernels_are_the_portable_loop_bit_for_bit`).
 //! What differs is what the compiler did not do:
 //! - The multiplier column `c = D_j L_{., j}` (rows `j + 1 ..= j + 8`) lives in two 4-lane
 //!   registers, and its windows shifted by `s = 1 ..= 7` rows, which the update of column
@@ -25,11 +25,30 @@ use std::arch::x86_64::{
     _mm256_shuffle_pd, _mm256_storeu_pd,
 };
 
-/// Lane `L` of `v` in all four lanes.
+/// Lane `L` of `v` in all four lanes (`L` = `0x00`, `0x55`, `0xAA`, `0xFF` for lanes 0-3).
 #[inline]
 #[target_feature(enable = "avx2")]
-fn splat<const L: i32>(v: __m256d) -> __m256d {
+pub(super) fn splat<const L: i32>(v: __m256d) -> __m256d {
     _mm256_permute4x64_pd::<L>(v)
+}
+
+/// `col[4 k .. 4 k + 4] -= win[k] v` for `k < regs`: the update of a trailing column in
+/// memory by its window of the multiplier column (the wide kernels, `kd11_avx2` and
+/// `kd14_avx2`).
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA; `col` is valid for reads and writes of `4 regs` entries,
+/// `regs <= win.len()`.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+pub(super) unsafe fn update_in_memory(col: *mut f64, win: &[__m256d], v: __m256d, regs: usize) {
+    for (k, wk) in win[..regs].iter().enumerate() {
+        // SAFETY: inside the `4 regs` entries of `col` (the caller's contract).
+        unsafe {
+            let p = col.add(4 * k);
+            _mm256_storeu_pd(p, _mm256_fnmadd_pd(*wk, v, _mm256_loadu_pd(p)));
+        }
+    }
 }
 
 /// `v` with lane 3 zeroed where `KD = 7` (the multiplier column's padding past row
