@@ -1717,12 +1717,12 @@ mod tests {
         }
     }
 
-    /// The explicit AVX2 loops for `kd = 7, 8` (`narrow_avx2`), 11 (`kd11_avx2`) and 14
-    /// (`kd14_avx2`) against the compiled portable loops `factor_fixed::<KD, 2 KD, Fused>` they replace on
-    /// AVX2 + FMA CPUs: the same factor entries, row/column maxima, factored-column count and
-    /// pivot growth, compared with `==` (bit for bit but for the sign of zeros), on definite,
-    /// indefinite and nearly singular bands, and the same error on a zero pivot. (Skipped on
-    /// CPUs without AVX2 and FMA.)
+    /// The explicit AVX2 loops of `explicit_kernel` (kd 7 and 8: `narrow_avx2`, 11:
+    /// `kd11_avx2`, 14: `kd14_avx2`) against the compiled portable loops
+    /// `factor_fixed::<KD, 2 KD, Fused>` they replace on AVX2 + FMA CPUs: the same factor
+    /// entries, row/column maxima, factored-column count and pivot growth, compared with `==`
+    /// (bit for bit but for the sign of zeros), on definite, indefinite and nearly singular
+    /// bands, and the same error on a zero pivot. (Skipped on CPUs without AVX2 and FMA.)
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx2_column_kernels_are_the_portable_loop_bit_for_bit() {
@@ -1730,6 +1730,21 @@ mod tests {
             && std::arch::is_x86_feature_detected!("fma"))
         {
             return;
+        }
+        type Factored = Result<Option<(Vec<f64>, Vec<f64>, usize)>, BandError>;
+        /// The compiled loop's and the explicit kernel's factor of `k` (as dispatched).
+        fn both<const KD: usize, const P: usize>(
+            k: &BandMatrix,
+            r1: &mut f64,
+            r2: &mut f64,
+        ) -> (Factored, Factored) {
+            let n = k.n();
+            let kernel = explicit_kernel::<KD>().expect("an explicit kernel");
+            (
+                factor_fixed::<KD, P, Fused>(&k.data, n, r1, &mut None),
+                // SAFETY: AVX2 and FMA detected by the caller.
+                unsafe { kernel(&k.data, n, r2, &mut None) },
+            )
         }
         let mut rng = Rng(0x0808_2026_1225_abcd);
         let mut compared = 0;
@@ -1772,27 +1787,11 @@ mod tests {
                     continue;
                 }
                 let (mut r1, mut r2) = (0.5, 0.5);
-                // SAFETY (both kernels' calls): AVX2 and FMA detected above.
-                let (a, b) = if kd == 7 {
-                    (
-                        factor_fixed::<7, 14, Fused>(&k.data, n, &mut r1, &mut None),
-                        unsafe { narrow_avx2::factor::<7>(&k.data, n, &mut r2, &mut None) },
-                    )
-                } else if kd == 11 {
-                    (
-                        factor_fixed::<11, 22, Fused>(&k.data, n, &mut r1, &mut None),
-                        unsafe { kd11_avx2::factor(&k.data, n, &mut r2, &mut None) },
-                    )
-                } else if kd == 14 {
-                    (
-                        factor_fixed::<14, 28, Fused>(&k.data, n, &mut r1, &mut None),
-                        unsafe { kd14_avx2::factor(&k.data, n, &mut r2, &mut None) },
-                    )
-                } else {
-                    (
-                        factor_fixed::<8, 16, Fused>(&k.data, n, &mut r1, &mut None),
-                        unsafe { narrow_avx2::factor::<8>(&k.data, n, &mut r2, &mut None) },
-                    )
+                let (a, b) = match kd {
+                    7 => both::<7, 14>(k, &mut r1, &mut r2),
+                    8 => both::<8, 16>(k, &mut r1, &mut r2),
+                    11 => both::<11, 22>(k, &mut r1, &mut r2),
+                    _ => both::<14, 28>(k, &mut r1, &mut r2),
                 };
                 match (a, b) {
                     (Ok(Some((la, ma, ca))), Ok(Some((lb, mb, cb)))) => {

@@ -20,7 +20,7 @@
 //! them updates in memory), 28 loads and 24 stores of the trailing columns, 12 shuffles, the
 //! maxima of the entering column.
 
-use super::narrow_avx2::{splat, update_in_memory};
+use super::narrow_avx2::{splat, store_last_two, update_in_memory};
 use super::{check_pivot, fixed_finish, fixed_start, raise_maxima, BandError};
 use std::arch::x86_64::{
     __m256d, _mm256_blend_pd, _mm256_castpd256_pd128, _mm256_cvtsd_f64, _mm256_div_pd,
@@ -193,23 +193,12 @@ pub(super) unsafe fn factor(
         (nx0, nx1, nx2, nx3, nx4) = (nn0, nn1, nn2, nn3, nn4);
         raise_maxima::<KD>(src, &mut m, j + KD + 1);
     }
-    // Columns `cols` and `cols + 1` as the portable loop leaves them (the first column's lanes
-    // past its band are overwritten by the second one's first entries).
-    let mut tail = [0.0f64; 2 * 15 + 2];
-    tail[0] = dj;
-    unsafe {
-        let t = tail.as_mut_ptr();
-        _mm256_storeu_pd(t.add(1), ca);
-        _mm256_storeu_pd(t.add(5), cb);
-        _mm256_storeu_pd(t.add(9), cc);
-        _mm256_storeu_pd(t.add(13), cd);
-        tail[w] = nx0;
-        let t = tail.as_mut_ptr();
-        _mm256_storeu_pd(t.add(w + 1), nx1);
-        _mm256_storeu_pd(t.add(w + 5), nx2);
-        _mm256_storeu_pd(t.add(w + 9), nx3);
-        _mm256_storeu_pd(t.add(w + 13), nx4);
-    }
-    l[cols * w..(cols + 2) * w].copy_from_slice(&tail[..2 * w]);
+    store_last_two(
+        &mut l,
+        cols,
+        w,
+        (dj, &[ca, cb, cc, cd]),
+        (nx0, &[nx1, nx2, nx3, nx4]),
+    );
     Ok(Some(fixed_finish::<KD>(l, m, n, cols, max_ratio)))
 }

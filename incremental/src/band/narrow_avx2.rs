@@ -51,6 +51,33 @@ pub(super) unsafe fn update_in_memory(col: *mut f64, win: &[__m256d], v: __m256d
     }
 }
 
+/// Columns `cols` and `cols + 1` (of `w` entries each) of the factor `l` as the portable
+/// loop leaves them when the explicit loops end: each column's diagonal and its entries from
+/// offset 1 in 4-lane registers (`c.0`, `c.1`; `nx.0`, `nx.1`). Registers that reach past
+/// their column (its padding) are overwritten by the next column's entries or cut off.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(super) fn store_last_two(
+    l: &mut [f64],
+    cols: usize,
+    w: usize,
+    c: (f64, &[__m256d]),
+    nx: (f64, &[__m256d]),
+) {
+    // Two columns of at most 15 entries, and one register past the second.
+    let mut tail = [0.0f64; 34];
+    assert!(2 * w + 4 <= tail.len() && 4 * c.1.len().max(nx.1.len()) <= w + 3);
+    for (at, (d, regs)) in [(0, c), (w, nx)] {
+        tail[at] = d;
+        for (k, r) in regs.iter().enumerate() {
+            // SAFETY: the store ends at `at + 4 k + 4 <= w + 4 regs <= 2 w + 3 < tail.len()`
+            // (asserted).
+            unsafe { _mm256_storeu_pd(tail.as_mut_ptr().add(at + 1 + 4 * k), *r) };
+        }
+    }
+    l[cols * w..(cols + 2) * w].copy_from_slice(&tail[..2 * w]);
+}
+
 /// `v` with lane 3 zeroed where `KD = 7` (the multiplier column's padding past row
 /// `j + 7`); `v` itself where `KD = 8`.
 #[inline]
@@ -146,33 +173,13 @@ pub(super) unsafe fn factor<const KD: usize>(
         };
         // Columns j + 3 ..= j + KD in memory: column j + d takes c[d - 1 ..] and L_{j+d, j}.
         unsafe {
-            let col = base.add(3 * w);
-            let v = splat::<0xAA>(la);
-            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c2, v, _mm256_loadu_pd(col)));
-            _mm256_storeu_pd(
-                col.add(4),
-                _mm256_fnmadd_pd(c6, v, _mm256_loadu_pd(col.add(4))),
-            );
-            let col = base.add(4 * w);
-            let v = splat::<0xFF>(la);
-            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c3, v, _mm256_loadu_pd(col)));
-            _mm256_storeu_pd(
-                col.add(4),
-                _mm256_fnmadd_pd(c7, v, _mm256_loadu_pd(col.add(4))),
-            );
-            let col = base.add(5 * w);
-            let v = splat::<0x00>(lb);
-            _mm256_storeu_pd(col, _mm256_fnmadd_pd(cb, v, _mm256_loadu_pd(col)));
-            let col = base.add(6 * w);
-            let v = splat::<0x55>(lb);
-            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c5, v, _mm256_loadu_pd(col)));
-            let col = base.add(7 * w);
-            let v = splat::<0xAA>(lb);
-            _mm256_storeu_pd(col, _mm256_fnmadd_pd(c6, v, _mm256_loadu_pd(col)));
+            update_in_memory(base.add(3 * w), &[c2, c6], splat::<0xAA>(la), 2);
+            update_in_memory(base.add(4 * w), &[c3, c7], splat::<0xFF>(la), 2);
+            update_in_memory(base.add(5 * w), &[cb], splat::<0x00>(lb), 1);
+            update_in_memory(base.add(6 * w), &[c5], splat::<0x55>(lb), 1);
+            update_in_memory(base.add(7 * w), &[c6], splat::<0xAA>(lb), 1);
             if KD == 8 {
-                let col = base.add(8 * w);
-                let v = splat::<0xFF>(lb);
-                _mm256_storeu_pd(col, _mm256_fnmadd_pd(c7, v, _mm256_loadu_pd(col)));
+                update_in_memory(base.add(8 * w), &[c7], splat::<0xFF>(lb), 1);
             }
         }
         dj = dn;
@@ -180,16 +187,6 @@ pub(super) unsafe fn factor<const KD: usize>(
         (nx0, nx1, nx2) = (nn0, nn1, nn2);
         raise_maxima::<KD>(src, &mut m, j + KD + 1);
     }
-    // (One entry more than two columns: `nx2` spans offsets 5..=8 of a column of `w` entries.)
-    let mut tail = [0.0f64; 19];
-    tail[0] = dj;
-    unsafe {
-        _mm256_storeu_pd(tail.as_mut_ptr().add(1), ca);
-        _mm256_storeu_pd(tail.as_mut_ptr().add(5), cb);
-        tail[w] = nx0;
-        _mm256_storeu_pd(tail.as_mut_ptr().add(w + 1), nx1);
-        _mm256_storeu_pd(tail.as_mut_ptr().add(w + 5), nx2);
-    }
-    l[cols * w..(cols + 2) * w].copy_from_slice(&tail[..2 * w]);
+    store_last_two(&mut l, cols, w, (dj, &[ca, cb]), (nx0, &[nx1, nx2]));
     Ok(Some(fixed_finish::<KD>(l, m, n, cols, max_ratio)))
 }
