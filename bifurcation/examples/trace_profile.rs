@@ -18,13 +18,14 @@
 //! start nearer the round-off floor of the residual);
 //! `ORDER=k` sets the beam's Lagrange degree (default 2; 1, 3, 4 give the half-bandwidths 5,
 //! 11, 14);
-//! `PREDICTOR=3` sets `ContinuationOptions::third_order_predictor` (2026-12-25: 1.56 -> 1.36
-//! Newton iterations per point at 200 elements, 2.10 -> 1.70 at 5000);
+//! `PREDICTOR=2` or `3` sets `ContinuationOptions::predictor` (default `Auto`: 3 on beams;
+//! 2026-12-25: 1.56 -> 1.36 Newton iterations per point at 200 elements, 2.10 -> 1.70 at
+//! 5000);
 //! `SPECIALS=1` prints the special points of the branch after the summary line, and the Newton
 //! iterations per point on the points of the step control and on the special points apart.
 
 use softbeam_bifurcation::continuation::{
-    fundamental_critical_state, switch_from_critical, ContinuationOptions,
+    fundamental_critical_state, switch_from_critical, ContinuationOptions, Predictor,
 };
 use softbeam_incremental::{ColumnSupports, Discretisation, Resolution, Scene, StripResolution};
 use softbeam_model::LawKind;
@@ -76,7 +77,11 @@ fn main() {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(ContinuationOptions::default().target_iterations),
-        third_order_predictor: std::env::var("PREDICTOR").is_ok_and(|v| v == "3"),
+        predictor: match std::env::var("PREDICTOR").as_deref() {
+            Ok("2") => Predictor::SecondOrder,
+            Ok("3") => Predictor::ThirdOrder,
+            _ => Predictor::Auto,
+        },
         ..Default::default()
     };
     let t0 = Instant::now();

@@ -28,24 +28,28 @@ fn specials(br: &Branch) -> Vec<Special> {
 }
 
 /// Runs `run` with the exact, default and aggressive lags and compares their special points
-/// (`p_scale`: the load scale of the comparison). Returns the three branches.
+/// (`p_scale`: the load scale of the comparison; `tol`: the tolerance on the loads, relative
+/// to it). Returns the three branches.
 ///
-/// Tolerance on the loads, `2e-8 p_scale`: each run localises its special points to
-/// `localisation_tol = 1e-9` of the bracketing step in arclength (steps here are at most 1, and
-/// `|dp/ds| <= p_ref`), and its points are Newton solutions to `rtol = 1e-10`; the runs step
-/// differently, so the two errors do not cancel. Measured: at most 1.6e-10 with the default
-/// lag, 1.8e-9 with the aggressive one (the slender elastica's branch point, where the
-/// bending eigenvalue's slope is ~1e-6 of the membrane scale; see the output).
+/// Tolerance `2e-8 p_scale` where the localisation resolves the load: each run localises its
+/// special points to `localisation_tol = 1e-9` of the bracketing step in arclength (steps here
+/// are at most 1, and `|dp/ds| <= p_ref`), and its points are Newton solutions to
+/// `rtol = 1e-10`; the runs step differently, so the two errors do not cancel. Measured on
+/// the columns: at most 7.4e-11 of the load scale (see the output).
 ///
-/// At that branch point (the second, `p = 7.1876e-6`) the agreement rests on the three runs
-/// taking the same steps (2093 points each), not on the localisation resolving the load to
-/// `2e-8`: across its final bracket the test function, the eigenvalue of `K` nearest zero, is
-/// at the round-off level of `K` (`|lambda| <= 3e-14`, changing sign erratically between
-/// probes `1e-9` of a step apart), which fixes the load only to about `1e-8` of it (noise over
-/// slope, measured 2026-12-25; the runs with the third-order predictor, which step
-/// differently, put it 1.8e-8 and 4.6e-7 away). A change that moves the steps there must
-/// revisit this tolerance with that floor, not loosen it to pass.
-fn compare_lags(tag: &str, p_scale: f64, run: impl Fn(f64) -> Branch) -> [Branch; 3] {
+/// The slender elastica's second branch point (`p = 7.1876e-6`) is fixed only to the
+/// localisation's floor there: across its final bracket the test function, the eigenvalue of
+/// `K` nearest zero, is at the round-off level of `K` (`|lambda| <= 3e-14`, changing sign
+/// erratically between probes `1e-9` of a step apart), which fixes the load to about `1e-8`
+/// of it (noise over slope). Measured 2026-12-25 over 18 runs that step differently (exact,
+/// default and aggressive lags; second- and third-order predictors; `ds0` 0.005 and 0.0049,
+/// `ds_max` 0.01 and 0.0099): all within 3.1e-8 of the load of each other, 6.8e-8 of
+/// `P_cr`. Its tolerance is that floor with a margin of 1.5: `1e-7 P_cr` (measured here with
+/// the default third-order predictor: 9.1e-9 and 8.2e-9 of `P_cr`). With the third-order
+/// predictor and neither the verified base's own tangent (`Continuation::verify_base`) nor
+/// the stagnation condition after two Newton steps (`palc::correct`), the default lag put
+/// it 1e-6 of `P_cr` away; either one alone brings it back within the floor.
+fn compare_lags(tag: &str, p_scale: f64, tol: f64, run: impl Fn(f64) -> Branch) -> [Branch; 3] {
     let exact = run(0.0);
     let default = run(ContinuationOptions::default().lagged_tangent_step);
     let aggressive = run(1e-3);
@@ -79,7 +83,7 @@ fn compare_lags(tag: &str, p_scale: f64, run: impl Fn(f64) -> Branch) -> [Branch
             let e = (g.2 - r.2).abs() / p_scale;
             println!("  {:?} at p = {:.12e}: {e:.2e} of the load scale", r.0, r.2);
             assert!(
-                e <= 2e-8,
+                e <= tol,
                 "{tag}, {name}: {:?} at p = {} vs {}",
                 r.0,
                 g.2,
@@ -109,6 +113,14 @@ fn compare_lags(tag: &str, p_scale: f64, run: impl Fn(f64) -> Branch) -> [Branch
 
 /// The post-buckled pinned column (Timoshenko, L/H 10, 40 quadratic elements) from its first
 /// critical point: folds and branch points of the higher modes come as the ends approach.
+///
+/// Steps at most 0.05: at `p = 0.02227` and `0.02202`, `0.076` apart in arclength, an
+/// eigenvalue of `K` dips below zero and back (index 2 -> 3 -> 2, two branch points, found
+/// at the same loads by every run with steps of at most 0.02). A step that contains both
+/// shows no index change, and the detection, which compares the index at the step's ends,
+/// does not see them. With the default step bounds the exact-tangent runs stepped over the
+/// pair and the aggressive lag (third-order predictor) did not; the bound makes every run
+/// resolve it, so the comparison is of the lag alone.
 #[test]
 fn post_buckled_column_keeps_its_special_points() {
     let s = 10.0;
@@ -120,9 +132,10 @@ fn post_buckled_column_keeps_its_special_points() {
     ))
     .unwrap();
     let crit = fundamental_critical_state(&d, 1).unwrap();
-    let runs = compare_lags("post-buckled column", crit.p, |lag| {
+    let runs = compare_lags("post-buckled column", crit.p, 2e-8, |lag| {
         let opts = ContinuationOptions {
-            max_points: 300,
+            max_points: 2600,
+            ds_max: 0.05,
             lagged_tangent_step: lag,
             ..Default::default()
         };
@@ -143,7 +156,7 @@ fn imperfect_column_keeps_its_two_folds() {
     }));
     let d = Discretisation::new(&sc).unwrap();
     let p_scale = 1.0 / (3.0 * s * s);
-    let runs = compare_lags("imperfect column", p_scale, |lag| {
+    let runs = compare_lags("imperfect column", p_scale, 2e-8, |lag| {
         let opts = ContinuationOptions {
             ds0: 0.01,
             max_points: 400,
@@ -180,7 +193,7 @@ fn slender_elastica_keeps_its_branch_point() {
     ))
     .unwrap();
     let crit = fundamental_critical_state(&d, 1).unwrap();
-    let runs = compare_lags("slender elastica", crit.p, |lag| {
+    let runs = compare_lags("slender elastica", crit.p, 1e-7, |lag| {
         let opts = ContinuationOptions {
             ds0: 0.005,
             ds_max: 0.01,

@@ -1,4 +1,4 @@
-//! The third-order predictor (`ContinuationOptions::third_order_predictor`): the same branches
+//! The third-order predictor (`ContinuationOptions::predictor`, `Predictor::ThirdOrder`): the same branches
 //! as the default second-order predictor, with fewer Newton iterations per point.
 
 mod common;
@@ -10,7 +10,15 @@ use std::f64::consts::PI;
 
 fn third() -> ContinuationOptions {
     ContinuationOptions {
-        third_order_predictor: true,
+        predictor: Predictor::ThirdOrder,
+        ..Default::default()
+    }
+}
+
+/// The second-order predictor (the default until 2026-12-25).
+fn second() -> ContinuationOptions {
+    ContinuationOptions {
+        predictor: Predictor::SecondOrder,
         ..Default::default()
     }
 }
@@ -45,7 +53,7 @@ fn post_buckling_trace_keeps_its_special_points_in_fewer_iterations() {
         .unwrap()
         .run()
     };
-    let second = run(ContinuationOptions::default());
+    let second = run(second());
     let third = run(third());
     let per_point = |br: &Branch| {
         br.points[1..]
@@ -111,7 +119,7 @@ fn a_step_that_misses_its_prediction_is_halved() {
             .map(|(p, _)| p.p / p_ref)
             .collect::<Vec<_>>()
     };
-    let (second, third) = (run(ContinuationOptions::default()), run(third()));
+    let (second, third) = (run(second()), run(third()));
     for fold in [true, false] {
         let (a, b) = (loads(&second, fold), loads(&third, fold));
         println!("fold {fold}: second order {a:?}, third order {b:?}");
@@ -168,4 +176,31 @@ fn slender_elastica_keeps_its_accuracy() {
     }
     println!("{} points, max |P/P_E error| = {ep:.3e}", br.points.len());
     assert!(ep < 1e-6, "P/P_E error {ep:.3e}");
+}
+
+/// `Predictor::Auto`, the default: the third order on a beam (a discretisation with a section
+/// law), the second on the plane-strain strip (`ContinuationOptions::predictor`); the explicit
+/// orders hold on both.
+#[test]
+fn the_default_predictor_is_third_order_on_beams_and_second_on_the_strip() {
+    let res = Resolution {
+        elements: 8,
+        order: 2,
+    };
+    let beam = Discretisation::new(&Scene::platen_column(LawKind::Timoshenko, 10.0, res)).unwrap();
+    let strip = Discretisation::plane_strain(
+        &Scene::platen_column(LawKind::Timoshenko, 10.0, res),
+        StripResolution {
+            thickness_elements: 2,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(ContinuationOptions::default().predictor, Predictor::Auto);
+    assert!(Predictor::Auto.is_third_order_on(&beam));
+    assert!(!Predictor::Auto.is_third_order_on(&strip));
+    for d in [&beam, &strip] {
+        assert!(Predictor::ThirdOrder.is_third_order_on(d));
+        assert!(!Predictor::SecondOrder.is_third_order_on(d));
+    }
 }

@@ -677,7 +677,7 @@ impl Plan {
     /// a first step no larger than it.
     fn step_bounds(&self) -> ContinuationOptions {
         let d = ContinuationOptions {
-            third_order_predictor: self.third_order_predictor,
+            predictor: self.predictor,
             ..ContinuationOptions::default()
         };
         match self.max_step {

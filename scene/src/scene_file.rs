@@ -53,6 +53,7 @@
 
 use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use softbeam_bifurcation::continuation::Predictor;
 use softbeam_incremental::scene::MAX_ELEMENTS;
 use softbeam_incremental::scene::{End, Load, LoadKind, Resolution, Scene, Support};
 use softbeam_incremental::ColumnSupports;
@@ -277,10 +278,10 @@ pub struct AnalysisSpec {
     /// `softbeam_bifurcation::continuation`, default 1); smaller values give more points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_step: Option<f64>,
-    /// Path / post-buckling: order of the continuation predictor, 2 (default: the
-    /// second-order Taylor step) or 3 (the cubic Hermite extrapolation,
-    /// `ContinuationOptions::third_order_predictor`: fewer Newton iterations per point,
-    /// less robust branch points for very slender members).
+    /// Path / post-buckling: order of the continuation predictor, 3 (the cubic Hermite
+    /// extrapolation) or 2 (the second-order Taylor step, about 20% more Newton iterations
+    /// per point on beams). Absent: 3 for beam laws, 2 for `law = "plane-strain"`
+    /// (`softbeam_bifurcation::continuation::Predictor::Auto`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub predictor: Option<i64>,
     /// Relative tolerance `T` in `(0, 1)`: `softbeam run` / `trace` / `sweep` and
@@ -711,8 +712,8 @@ pub struct Plan {
     pub units: Option<Units>,
     /// Largest continuation step of a path (`None`: the library default).
     pub max_step: Option<f64>,
-    /// Third-order continuation predictor (`analysis.predictor = 3`).
-    pub third_order_predictor: bool,
+    /// Continuation predictor (`analysis.predictor`: absent `Auto`, 2 or 3).
+    pub predictor: Predictor,
     /// A plane-strain scene of quadrilaterals without `resolution.thickness_elements`: its
     /// critical analysis refines across the thickness past the spurious onset, as
     /// `softbeam critical` does (an explicit count means exactly that mesh).
@@ -1265,9 +1266,10 @@ impl SceneFile {
             Some(v) if v.is_finite() && (1e-6..=1e3).contains(&v) => Some(v),
             Some(v) => return Err(invalid("analysis.max_step", v, "must be in [1e-6, 1e3]")),
         };
-        let third_order_predictor = match a.predictor {
-            None | Some(2) => false,
-            Some(3) => true,
+        let predictor = match a.predictor {
+            None => Predictor::Auto,
+            Some(2) => Predictor::SecondOrder,
+            Some(3) => Predictor::ThirdOrder,
             Some(v) => return Err(invalid("analysis.predictor", v, "must be 2 or 3")),
         };
         if let Some(t) = a.tolerance {
@@ -1445,7 +1447,7 @@ impl SceneFile {
             distributed,
             units,
             max_step,
-            third_order_predictor,
+            predictor,
             refine_thickness,
         })
     }

@@ -34,7 +34,8 @@ pub mod two_parameter;
 
 pub use measure::{axial_force_mid, load_ei, measures, Measures};
 pub use options::{
-    ContinuationOptions, Direction, Method, MonitorBound, OptionsError, Quantity, MAX_POINTS,
+    ContinuationOptions, Direction, Method, MonitorBound, OptionsError, Predictor, Quantity,
+    MAX_POINTS,
 };
 pub use palc::{Branch, Continuation, ContinuationError, LagStats, Tangent};
 pub use switching::{

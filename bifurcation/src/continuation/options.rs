@@ -52,6 +52,36 @@ pub enum Method {
     Natural,
 }
 
+/// Order of the PALC predictor (`continuation::palc`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Predictor {
+    /// [`Predictor::ThirdOrder`] on a beam discretisation (one with a section law),
+    /// [`Predictor::SecondOrder`] on a continuum (the plane-strain strip). On the strip, past
+    /// its elements' spurious onset, the third-order predictor changed the platen column's
+    /// paths: at L/H 5 on 40 x 8 Q2 elements it ended on an inverted element at a sway of
+    /// 0.714 where the second-order one reaches 90 degrees, and at L/H 20 the nested-mesh
+    /// estimate of the platen reference went from 3.1e-7 (observed order 5.4) to 1.3e-5 (no
+    /// order) (`docs/strip.md`, `docs/tolerance.md`, 2026-12-25).
+    #[default]
+    Auto,
+    /// The second-order Taylor step with the difference-quotient curvature.
+    SecondOrder,
+    /// The cubic Hermite extrapolation through the last two points and their tangents.
+    ThirdOrder,
+}
+
+impl Predictor {
+    /// True when the third-order predictor is used on `disc`.
+    pub fn is_third_order_on(self, disc: &softbeam_incremental::Discretisation) -> bool {
+        match self {
+            Self::Auto => disc.law().is_some(),
+            Self::SecondOrder => false,
+            Self::ThirdOrder => true,
+        }
+    }
+}
+
 /// Initial direction of the path when it starts from an equilibrium without a given tangent.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -195,19 +225,22 @@ pub struct ContinuationOptions {
     /// steps of at most `1e-7` converged at the next residual; 1442 -> 982 factorisations.
     #[serde(default = "default_lagged_tangent_step")]
     pub lagged_tangent_step: f64,
-    /// Third-order predictor (PALC): the cubic Hermite extrapolation through the last two
-    /// points and their tangents instead of the second-order Taylor step with the
-    /// difference-quotient curvature (`continuation::palc`, `TaylorTerms`); a step whose
-    /// corrected point lies more than 4 times the predictor's own error estimate from it is
-    /// halved. Off by default. On the 500-point post-buckling trace (pinned, L/H 10) it
-    /// takes 1.56 -> 1.36 Newton iterations per point at 200 elements and 2.10 -> 1.70 at
-    /// 5000 (`trace_profile`, `PREDICTOR=3`), but it moves branch points of very slender
-    /// members: on the pinned elastica at L/H = 1e3 the default lag's branch point moved by
-    /// 4.6e-7 of its load against 1.6e-10 (`tests/lagged_tangents.rs`), because its points,
-    /// accepted after one Newton step of just under `1e-9`, carry a larger error along the
-    /// nearly singular mode than the second-order predictor's two-step points.
+    /// Order of the PALC predictor: the cubic Hermite extrapolation through the last two
+    /// points and their tangents (third order), or the second-order Taylor step with the
+    /// difference-quotient curvature (`continuation::palc`, `TaylorTerms`); with the third
+    /// order a step whose corrected point lies more than 4 times the predictor's own error
+    /// estimate from it is halved. Default [`Predictor::Auto`]: the third order on beams, the
+    /// second on the strip. On the 500-point post-buckling trace (pinned, L/H 10) the third
+    /// order takes 1.55 -> 1.36 Newton iterations per point at 200 elements and 2.10 -> 1.69
+    /// at 5000 (`trace_profile`, `PREDICTOR=2` for the second order). It became the default
+    /// once a lagged base verified before its step's scan or after a predictor miss took its
+    /// own tangent (`Continuation::verify_base`): before that, on the pinned elastica at
+    /// L/H = 1e3, the default lag's branch point moved by 1e-6 of `P_cr` with it
+    /// (`tests/lagged_tangents.rs`); now 9.1e-9, within the localisation's floor there (and
+    /// the stagnation condition after two Newton steps of `palc::correct` keeps the L/H = 1e4
+    /// elastica at its discretisation error).
     #[serde(default)]
-    pub third_order_predictor: bool,
+    pub predictor: Predictor,
 }
 
 impl Default for ContinuationOptions {
@@ -236,7 +269,7 @@ impl Default for ContinuationOptions {
             stop_at_convexity_loss: false,
             localisation_tol: 1e-9,
             max_localisation_iterations: 60,
-            third_order_predictor: false,
+            predictor: Predictor::Auto,
             lagged_tangent_step: default_lagged_tangent_step(),
         }
     }

@@ -19,8 +19,8 @@
 //! special points, use the tangent predictor `x_A + ds t_A`. The predictor misses the branch
 //! by `O(ds^3)` instead of `O(ds^2)`, which saves Newton iterations at the same step.
 //!
-//! With [`ContinuationOptions::third_order_predictor`] the predictor is instead the cubic
-//! Hermite extrapolation through the last two points and their tangents (`TaylorTerms`):
+//! With the third-order [`ContinuationOptions::predictor`] (the default on beams) the predictor
+//! is instead the cubic Hermite extrapolation through the last two points and their tangents (`TaylorTerms`):
 //! `x_A + tau t_A + tau^2 / 2 x''_A + tau^3 / 6 x'''_A`, `tau` chosen so that it lies on the
 //! PALC hyperplane; it misses the branch by `O(ds^4)`. Its distance from the second-order
 //! prediction estimates its own error, and a step whose corrected point lies more than 4
@@ -42,7 +42,8 @@
 //! (or reverses an unshearable element's tangent) is halved, up to 10 times. Converged when
 //! `||R||_inf <= tol = rtol * force_scale(p)`; or, from the third iterate on, stagnated at the
 //! attainable accuracy (`||R||_inf <= 1e-14 ||K||_max ||u||_inf` with less than a factor 4
-//! gained in the last iteration); or, after a full correction of at most
+//! gained in the last iteration; at the third iterate only after a full correction of at most
+//! `CONVERGED_STEP`); or, after a full correction of at most
 //! `1e-9 ||u||_inf` and `1e-9 |p|` (`CONVERGED_STEP`), where every entry meets Newton's criterion
 //! `|R_i| <= tol + 64 eps (|K| |u|)_i` (`softbeam_incremental::newton`). Nothing else is
 //! called converged; each point records its `||R||_inf` ([`BranchPoint::residual`]).
@@ -65,7 +66,11 @@
 //! lag window (between the iterate and the point); the next step then shows the change, and
 //! before it is scanned `K` is factored at the lagged point: if its index or fold sign differ,
 //! the step that ended there is computed again with exact tangents and scanned (its points,
-//! held back until then, are replaced; [`Branch::lag`] counts these). Every special point is
+//! held back until then, are replaced; [`Branch::lag`] counts these). If they agree, the point
+//! takes the tangent of its own factorisation (and the predictor's terms from it), and the
+//! step from it is computed again before it is scanned: near a branch point a lagged
+//! tangent's component along the null vector is wrong by the ratio of two tiny eigenvalues,
+//! and the localisation's correctors, which start along the base's tangent, cannot remove it. Every special point is
 //! thus located by the exact correctors of its own step, as without the lag. The 500-point
 //! trace at 200 elements: 1430 -> 981 factorisations.
 //!
@@ -515,7 +520,7 @@ impl<'a> Continuation<'a> {
         )
     }
 
-    /// The step `sigma` from the base with the second-order predictor (see the module
+    /// The step `sigma` from the base with the step's predictor (see the module
     /// documentation), corrected; lagged tangents allowed unless this is the redo of an
     /// undone step.
     fn correct_step(&mut self, sigma: f64) -> Result<Solved, StepFailure> {
@@ -564,6 +569,29 @@ impl<'a> Continuation<'a> {
         let same = index == b.index && (t.p >= 0.0) == (b.t.p >= 0.0);
         if same || self.last_step.is_none() {
             self.base.index = index;
+        }
+        if same {
+            // The base's own tangent replaces the lagged one, and the predictor's terms are
+            // estimated again with it. Near a branch point the lagged tangent's component
+            // along the null vector, `phi . R_p / lambda` with the previous iterate's
+            // `lambda`, is wrong by the ratio of the two eigenvalues, and the corrector cannot
+            // remove a start's error along `phi` there (its residual is `lambda` times it):
+            // the localisation's correctors, started from this base along its tangent, then
+            // sampled a test function shifted by it. Measured on the pinned elastica at
+            // L/H = 1e3 (`tests/lagged_tangents.rs`, third-order predictor, before the
+            // stagnation condition of `correct`, which alone also fixes this case): the branch
+            // point 4.6e-7 of its load from the exact-tangent run with the lagged tangent,
+            // 1e-8 with this one (the localisation's floor there). After a predictor miss it
+            // is what the step needs: on the mode-2 elastica (L/H 1e3, 64 elements) the lagged
+            // tangent was 3e-3 rad off, and halving the step to 1e-7 did not help
+            // (`continuation_column`: 89 points and 39 rejected steps, against 40 and 4).
+            if let Some(prev) = self.last_step.as_ref().map(|s| &s.base) {
+                let b = &self.base;
+                let h = b.s - prev.s;
+                let taylor = self.predictor_terms((&prev.u, prev.p, &prev.t), (&b.u, b.p, &t), h);
+                self.base.taylor = taylor;
+            }
+            self.base.t = t;
         }
         same
     }
@@ -622,11 +650,23 @@ impl<'a> Continuation<'a> {
                     // A lagged base whose step shows a fold or a stability change is checked
                     // first: if its own index or fold sign differ, the event lies in its lag
                     // window and its step is computed again exactly.
-                    if self.base.lagged && self.shows_tangent_event(&sol.st) {
-                        if !self.verify_base() && self.undo_last_step() {
+                    // So is a lagged base whose predictor missed the step's point by more
+                    // than its error estimate (`Solved::predictor_miss`): the lagged tangent
+                    // is the likely cause (for slender members its error is the lag times the
+                    // membrane-to-bending stiffness ratio), not the step.
+                    let missed = sol.predictor_miss > MISS_RATIO;
+                    if self.base.lagged && (missed || self.shows_tangent_event(&sol.st)) {
+                        let verified = self.verify_base();
+                        if !verified && self.undo_last_step() {
                             return;
                         }
                         self.base.lagged = false;
+                        if verified {
+                            // The base now carries its own tangent: the step again from it,
+                            // so that the step and the scan of its events share one family
+                            // of hyperplanes (see `verify_base`).
+                            continue;
+                        }
                     }
                     let over = base_measures.as_ref().map_or(0.0, |m| {
                         let (dphi, dload) = self.measure_change(m, &sol.st.u, sol.st.p);
@@ -717,20 +757,11 @@ impl<'a> Continuation<'a> {
             None if o.detect_convexity_loss => first_non_convex(self.disc, &sol.u).is_none(),
             None => true,
         };
-        let taylor = if o.third_order_predictor {
-            TaylorTerms::estimate(
-                &self.metric,
-                (&self.base.u, self.base.p, &self.base.t),
-                (&sol.u, sol.p, &sol.tangent),
-                ds,
-            )
-        } else {
-            curvature(&self.metric, &self.base.t, &sol.tangent, ds).map(|curvature| TaylorTerms {
-                curvature,
-                jerk: None,
-                lower: None,
-            })
-        };
+        let taylor = self.predictor_terms(
+            (&self.base.u, self.base.p, &self.base.t),
+            (&sol.u, sol.p, &sol.tangent),
+            ds,
+        );
         self.force_exact = false;
         let pushed = self.pending.len() - pending_before;
         let s_next = self.base.s + ds;
@@ -758,6 +789,26 @@ impl<'a> Continuation<'a> {
         } else {
             self.held = 0;
             self.last_step = None;
+        }
+    }
+
+    /// The predictor's higher-order terms at `b` from the point `a` one step `ds` back: the
+    /// cubic Hermite ones with the third-order [`ContinuationOptions::predictor`], else the
+    /// difference-quotient curvature.
+    fn predictor_terms(
+        &self,
+        a: (&[f64], f64, &Tangent),
+        b: (&[f64], f64, &Tangent),
+        ds: f64,
+    ) -> Option<TaylorTerms> {
+        if self.opts.predictor.is_third_order_on(self.disc) {
+            TaylorTerms::estimate(&self.metric, a, b, ds)
+        } else {
+            curvature(&self.metric, a.2, b.2, ds).map(|curvature| TaylorTerms {
+                curvature,
+                jerk: None,
+                lower: None,
+            })
         }
     }
 
@@ -1220,12 +1271,23 @@ pub(crate) fn correct(
         // attainable accuracy of a backward-stable solve (`~ 45 eps ||K||_max ||u||_inf`; the
         // membrane stiffness `EA / h` of slender members puts this above `rtol * force_scale`
         // at `L/H >~ 1e3`), stagnation (less than a factor 4 gained in the last iteration).
-        // A lagged `K` only scales round-off here.
+        // A lagged `K` only scales round-off here. After two steps only where the second was
+        // at most `CONVERGED_STEP`: a first step from a close prediction removes the stiff
+        // (membrane) part of the error, and a residual that then gains little need not be
+        // round-off; the soft (bending) part shows in it only times its small eigenvalue.
+        // Measured on the pinned elastica at L/H = 1e4 (256 elements, third-order predictor,
+        // default lag; `tests/third_order_predictor.rs`): points accepted after a second step
+        // of 2e-6 to 1e-5 of the state, at 25-75 times the residual of their neighbours, put
+        // P/P_E 1.1e-6 off the elliptic integrals; with this condition the largest error is
+        // the discretisation's, 8.9e-7. At 5000 elements (L/H 10) the second steps of the
+        // points that stagnate there are at most 6e-10, so it costs nothing there.
         let tol = opts.rtol.max(disc.attainable_rtol()) * disc.force_scale(p);
         let n_h = history.len();
         let kr = k.matrix();
-        let stagnated =
-            n_h >= 3 && rn <= 1e-14 * kr.max_abs() * norm_inf(&u) && rn > 0.25 * history[n_h - 2];
+        let stagnated = n_h >= 3
+            && rn <= 1e-14 * kr.max_abs() * norm_inf(&u)
+            && rn > 0.25 * history[n_h - 2]
+            && (n_h >= 4 || last_step <= CONVERGED_STEP);
         // After a full step of at most `CONVERGED_STEP` of the state: converged only where
         // Newton's criterion (`|R_i| <= tol + 64 eps (|K||u|)_i` for every entry) holds; it was
         // `rn <= 1e3 tol`. (Tested only when the residual test fails: `|K| |u|` costs a pass
