@@ -97,12 +97,14 @@ fn max_step_out_of_range_is_refused_naming_the_key() {
     }
 }
 
-/// `analysis.predictor = 3` (the third-order predictor of the library's continuation): the
-/// same end state as the default second-order predictor, on the monitor bound localised to
-/// ~1e-9 (the same tolerance as above).
+/// `analysis.predictor`: absent, the third-order predictor on this beam
+/// (`Predictor::Auto`); `2` the second-order one, `3` the third-order one. The two orders end
+/// at the same state, on the monitor bound localised to ~1e-9 (the same tolerance as above);
+/// absent and `3` are the same run.
 #[test]
-fn the_third_order_predictor_ends_where_the_default_does() {
-    let second = path("");
+fn the_two_predictor_orders_end_at_the_same_state_and_the_default_is_the_third() {
+    let default = path("");
+    let second = path("predictor = 2");
     let third = path("predictor = 3");
     let (a, b) = (
         second.records.last().unwrap(),
@@ -115,7 +117,14 @@ fn the_third_order_predictor_ends_where_the_default_does() {
         b.load
     );
     assert!((a.mid_deflection - b.mid_deflection).abs() < 1e-8);
-    assert_eq!(path("predictor = 2").records.len(), second.records.len());
+    let loads =
+        |p: &softbeam_scene::PathResult| -> Vec<f64> { p.records.iter().map(|r| r.load).collect() };
+    assert_eq!(loads(&default), loads(&third));
+    assert_ne!(
+        loads(&second),
+        loads(&third),
+        "the two orders step differently"
+    );
 }
 
 #[test]

@@ -20,12 +20,14 @@
 //! by `O(ds^3)` instead of `O(ds^2)`, which saves Newton iterations at the same step.
 //!
 //! With the third-order [`ContinuationOptions::predictor`] (the default on beams) the predictor
-//! is instead the cubic Hermite extrapolation through the last two points and their tangents (`TaylorTerms`):
-//! `x_A + tau t_A + tau^2 / 2 x''_A + tau^3 / 6 x'''_A`, `tau` chosen so that it lies on the
-//! PALC hyperplane; it misses the branch by `O(ds^4)`. Its distance from the second-order
-//! prediction estimates its own error, and a step whose corrected point lies more than 4
-//! times that estimate from the prediction (and more than `1e-3 ds`) is halved: the
-//! expansion no longer holds at that step, or the corrector went to another branch.
+//! is instead the cubic Hermite extrapolation through the last two points and their tangents
+//! (`TaylorTerms`): `x_A + tau t_A + tau^2 / 2 x''_A + tau^3 / 6 x'''_A`, `tau` chosen so
+//! that it lies on the PALC hyperplane; it misses the branch by `O(ds^4)`. Its distance from
+//! the second-order prediction estimates its own error, and a step whose corrected point lies
+//! more than 4 times that estimate from the prediction (and more than `1e-3 ds`) is halved:
+//! the expansion no longer holds at that step, or the corrector went to another branch (from
+//! a lagged base the base is verified first, see below). On the plane-strain strip the
+//! default keeps the second-order predictor ([`super::Predictor::Auto`]).
 //!
 //! ## Corrector
 //! From the predictor, Newton solves
@@ -70,9 +72,10 @@
 //! takes the tangent of its own factorisation (and the predictor's terms from it), and the
 //! step from it is computed again before it is scanned: near a branch point a lagged
 //! tangent's component along the null vector is wrong by the ratio of two tiny eigenvalues,
-//! and the localisation's correctors, which start along the base's tangent, cannot remove it. Every special point is
-//! thus located by the exact correctors of its own step, as without the lag. The 500-point
-//! trace at 200 elements: 1430 -> 981 factorisations.
+//! and the localisation's correctors, which start along the base's tangent, cannot remove
+//! it. The same verification replaces halving after a third-order predictor misses from a
+//! lagged base. Every special point is thus located by the exact correctors of its own step,
+//! as without the lag. The 500-point trace at 200 elements: 1430 -> 981 factorisations.
 //!
 //! ## Step control
 //! A step is rejected and halved when the corrector fails (domain left, no convergence within
