@@ -552,9 +552,10 @@ impl<'a> Continuation<'a> {
     }
 
     /// Factors `K` at the (lagged) base itself: true when its index and the sign of its
-    /// tangent's `dp/ds` are the lagged ones. The base is then verified; if not, and the step
-    /// that ended there cannot be undone, it takes the exact index (a failed evaluation keeps
-    /// the lagged values).
+    /// tangent's `dp/ds` are the lagged ones. The base is then verified and takes its own
+    /// tangent and the predictor's terms from it (the caller computes its step again); if
+    /// not, and the step that ended there cannot be undone, it takes the exact index (a
+    /// failed evaluation keeps the lagged values).
     fn verify_base(&mut self) -> bool {
         self.lag.verified += 1;
         let b = &self.base;
